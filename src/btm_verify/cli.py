@@ -10,7 +10,7 @@ import argparse
 import importlib
 import sys
 
-from .errors import BtmError
+from .errors import BtmError, InternalError
 
 SUBCOMMANDS = {
     "check": "verify specs of a .bt model with the model checker",
@@ -55,6 +55,9 @@ def main(argv: list[str] | None = None) -> int:
         return args._module.run(args)
     except BtmError as exc:
         print(exc.one_line(), file=sys.stderr)
+        return 2
+    except InternalError as exc:
+        print(f"btm-verify: internal error (a bug in btm-verify, please report it): {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("btm-verify: interrupted", file=sys.stderr)

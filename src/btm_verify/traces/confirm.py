@@ -1,0 +1,82 @@
+"""Replay a tick trace through the independent interpreter of the model.
+
+The trace comes from the model checker (via the IR and the .smv); the
+interpreter executes the checked Model directly. Confirmation means: from the
+trace's initial state, with the trace's choices, every tick runs the same
+nodes to the same statuses, gives the same monitor verdicts and reaches the
+same next state; a lasso closes (the state after the last tick is the
+loop-start state, memory and monitor states included); and the spec is
+false on the replayed run (invariants on the last state, LTL on the lasso).
+Any difference is a bug in btm-verify: `InternalError` with both states.
+"""
+from __future__ import annotations
+
+from ..errors import InternalError
+from ..ltl.lasso import evaluate
+from .ticktrace import TickTrace
+
+
+def _mismatch(trace: TickTrace, tick: int, what: str, engine_side, interp_side):
+    raise InternalError(
+        f"counterexample for spec {trace.spec} not confirmed at tick {tick}: {what}: "
+        f"model checker {engine_side!r} but interpreter {interp_side!r}"
+    )
+
+
+def _diff(a: dict, b: dict) -> dict:
+    return {k: (a.get(k), b.get(k)) for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)}
+
+
+def confirm(model, monitors, trace: TickTrace) -> None:
+    """Replay `trace`; set `trace.confirmed` or raise InternalError."""
+    from ..interp import Interpreter
+
+    interp = Interpreter(model, monitors)
+    start = trace.ticks[0].state if trace.ticks else trace.final_state
+    candidates = [s for s in interp.initial_states() if interp.values(s) == start]
+    if not candidates:
+        raise InternalError(f"counterexample for spec {trace.spec}: initial state {start} is not initial for the interpreter")
+    state = candidates[0]
+    states, results = [], []
+    for tick in trace.ticks:
+        values = interp.values(state)
+        if values != tick.state:
+            _mismatch(trace, tick.index, "state before the tick", tick.state, _diff(tick.state, values))
+        result = interp.tick(state, tick.choices)
+        ran = {n.id: n.status for n in tick.nodes}
+        got = {k: v for k, v in result.statuses.items() if v is not None}
+        if ran != got:
+            _mismatch(trace, tick.index, "node statuses", ran, got)
+        verdicts = [(m.stmt, m.verdict) for m in tick.monitors]
+        replayed = [(e.stmt, e.verdict) for e in result.events if type(e).__name__ == "MonitorStep"]
+        if verdicts != replayed:
+            _mismatch(trace, tick.index, "monitor verdicts", verdicts, replayed)
+        states.append(state)
+        results.append(result)
+        state = result.next_state
+    after = interp.values(state)
+    ends_with_tick = bool(trace.ticks) and trace.final_state == {}
+    if not ends_with_tick and after != trace.final_state:
+        _mismatch(trace, len(trace.ticks) - 1, "state after the last tick", trace.final_state, _diff(trace.final_state, after))
+    if trace.loop_start is not None and state != states[trace.loop_start]:
+        _mismatch(trace, len(trace.ticks) - 1, "lasso does not close (memory or monitor state)",
+                  states[trace.loop_start], state)
+    _confirm_violation(model, interp, trace, states, results, state)
+    trace.confirmed = True
+
+
+def _confirm_violation(model, interp, trace, states, results, last_state):
+    spec = model.specs[trace.spec]
+    if spec.kind == "invariant":
+        if trace.final_state == {}:  # the spec reads the last tick's statuses
+            state, result = states[-1], results[-1]
+        else:
+            state = last_state
+            result = interp.tick(state, trace.final_choices)
+        if interp.holds(spec.expr, state, result):
+            raise InternalError(f"counterexample for invariant {spec.name}: the interpreter says it holds in the last state")
+    elif spec.kind == "ltl" and trace.loop_start is not None:
+        n = len(states)
+        if evaluate(spec.formula, n, trace.loop_start, lambda e, i: interp.holds(e, states[i], results[i])):
+            raise InternalError(f"counterexample for LTL spec {spec.name}: the formula holds on the replayed lasso")
+    # CTL counterexamples and finite LTL prefixes: the path itself is confirmed above.
