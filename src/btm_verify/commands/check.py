@@ -132,10 +132,14 @@ def run(args) -> int:
 
 def run_engine(engine, smv_path, properties, args, bound, err):
     """Run the checks with a live status line; keep the results obtained before a fault."""
-    label = Elapsed(f"{engine.name} {engine.version}: starting")
+    done: list[str] = []
+    label = Elapsed(f"{engine.name} {engine.version}: checking {properties[0].name}")
     with err.status(label):
-        def on_progress(what: str):
-            label.restart(f"{engine.name} {engine.version}: {what}")
+        def on_progress(result):
+            done.append(result.name)
+            rest = [p.name for p in properties if p.name not in done]
+            if rest:
+                label.restart(f"{engine.name} {engine.version}: {len(done)}/{len(properties)} done, checking {rest[0]}")
 
         try:
             results = engine.check(smv_path, properties, method=args.method, bound=bound,

@@ -1,0 +1,49 @@
+"""The .bt modelling language: grammar (bt.lark), parser, semantic checker.
+
+    from btm_verify.dsl import load, loads
+    model = load("models/examples/counter.bt")     # -> dsl.model.Model
+    model = loads(text, file="<string>")
+
+Both raise `BtmError` (with file:line:col and a hint) for anything wrong in
+the model; no other exception escapes for bad input.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import BtmError, Location
+from .model import Model
+
+__all__ = ["load", "loads", "Model"]
+
+
+def loads(text: str, file: str = "<string>", base_dir: str | Path | None = None) -> Model:
+    """Parse and check model text. Relative table/never-claim files are looked
+    up in `base_dir` (default: the folder of `file`, or the current folder)."""
+    from .checker import check
+    from .parser import parse
+
+    if base_dir is None:
+        base_dir = Path(file).parent if file and not file.startswith("<") else Path.cwd()
+    try:
+        return check(parse(text, file), file, Path(base_dir))
+    except RecursionError:
+        raise BtmError("the model is nested too deeply", Location(file, 1, 1),
+                       "split deep expressions or trees into defines or subtrees") from None
+
+
+def load(path: str | Path) -> Model:
+    """Read, parse and check a .bt file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise BtmError(f"no such model file: {p}", None, "check the path") from None
+    except IsADirectoryError:
+        raise BtmError(f"{p} is a folder, not a model file", None) from None
+    except UnicodeDecodeError as exc:
+        raise BtmError(f"{p} is not UTF-8 text ({exc.reason} at byte {exc.start})",
+                       Location(str(p), 1, 1)) from None
+    except OSError as exc:
+        raise BtmError(f"cannot read {p}: {exc.strerror}", None) from None
+    return loads(text, str(p), p.parent)

@@ -27,22 +27,34 @@ def _diff(a: dict, b: dict) -> dict:
     return {k: (a.get(k), b.get(k)) for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)}
 
 
+def _persistent(state, trace: TickTrace):
+    """What must be equal for a lasso to close: all but the variables that are
+    overwritten before being read in every tick (the model checker drops them)."""
+    return (tuple(kv for kv in state.vars if kv[0] not in trace.derived), state.memory, state.monitors)
+
+
+def _choices(interp, given: dict) -> dict:
+    """Choices with a single possible value do not appear in engine traces."""
+    fixed = {k: v[0] for k, v in interp.choice_domains().items() if len(set(v)) == 1}
+    return {**fixed, **given}
+
+
 def confirm(model, monitors, trace: TickTrace) -> None:
     """Replay `trace`; set `trace.confirmed` or raise InternalError."""
     from ..interp import Interpreter
 
     interp = Interpreter(model, monitors)
     start = trace.ticks[0].state if trace.ticks else trace.final_state
-    candidates = [s for s in interp.initial_states() if interp.values(s) == start]
-    if not candidates:
-        raise InternalError(f"counterexample for spec {trace.spec}: initial state {start} is not initial for the interpreter")
-    state = candidates[0]
+    domains = interp.init_domains()
+    if set(start) != set(domains) or any(start[v] not in domains[v] for v in start):
+        raise InternalError(f"counterexample for spec {trace.spec}: {start} is not an initial state of the model")
+    state = interp.make_state(start)  # node memory and monitors start in their initial states
     states, results = [], []
     for tick in trace.ticks:
-        values = interp.values(state)
+        values = state.values_dict()
         if values != tick.state:
             _mismatch(trace, tick.index, "state before the tick", tick.state, _diff(tick.state, values))
-        result = interp.tick(state, tick.choices)
+        result = interp.tick(state, _choices(interp, tick.choices))
         ran = {n.id: n.status for n in tick.nodes}
         got = {k: v for k, v in result.statuses.items() if v is not None}
         if ran != got:
@@ -54,11 +66,11 @@ def confirm(model, monitors, trace: TickTrace) -> None:
         states.append(state)
         results.append(result)
         state = result.next_state
-    after = interp.values(state)
+    after = state.values_dict()
     ends_with_tick = bool(trace.ticks) and trace.final_state == {}
     if not ends_with_tick and after != trace.final_state:
         _mismatch(trace, len(trace.ticks) - 1, "state after the last tick", trace.final_state, _diff(trace.final_state, after))
-    if trace.loop_start is not None and state != states[trace.loop_start]:
+    if trace.loop_start is not None and _persistent(state, trace) != _persistent(states[trace.loop_start], trace):
         _mismatch(trace, len(trace.ticks) - 1, "lasso does not close (memory or monitor state)",
                   states[trace.loop_start], state)
     _confirm_violation(model, interp, trace, states, results, state)
@@ -72,7 +84,7 @@ def _confirm_violation(model, interp, trace, states, results, last_state):
             state, result = states[-1], results[-1]
         else:
             state = last_state
-            result = interp.tick(state, trace.final_choices)
+            result = interp.tick(state, _choices(interp, trace.final_choices))
         if interp.holds(spec.expr, state, result):
             raise InternalError(f"counterexample for invariant {spec.name}: the interpreter says it holds in the last state")
     elif spec.kind == "ltl" and trace.loop_start is not None:

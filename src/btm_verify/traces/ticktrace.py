@@ -68,6 +68,7 @@ class TickTrace:
     final_choices: dict = field(default_factory=dict)  # choices in final_state (specs may read them)
     loop_start: int | None = None
     without_monitors: list = field(default_factory=list)
+    derived: list = field(default_factory=list)  # variables the model checker does not keep as state
     confirmed: bool | None = None  # True: the interpreter replayed it
     note: str = ""
 

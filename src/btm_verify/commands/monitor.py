@@ -1,0 +1,76 @@
+"""`btm-verify monitor FILE --name M --lang python|c -o DIR`: a standalone runtime monitor.
+
+The monitor is built from the same automaton the model checker sees
+(monitors.build.build_monitor, same encoding and translator options as
+`check`), and its predicates are compiled from the DSL conditions.
+Python: `<name>_monitor.py` (one class, no dependencies). C99:
+`<name>_monitor.h` + `<name>_monitor.c` (no heap; constant time per step for
+the dfa encoding), and with --driver a stdin test driver `<name>_driver.c`.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import BtmError
+
+
+def add_arguments(p):
+    p.add_argument("file", help="the .bt model")
+    p.add_argument("--name", required=True, metavar="M", help="the monitor to generate")
+    p.add_argument("--lang", choices=["python", "c"], required=True, help="target language")
+    p.add_argument("--encoding", choices=["dfa", "subset"], default="dfa",
+                   help="dfa: exact LTL3 automaton (default); subset: set of Büchi states (the paper's)")
+    p.add_argument("--translator", choices=["builtin", "ltl2ba", "spin"], default="builtin",
+                   help="LTL to Büchi translator (default builtin)")
+    p.add_argument("--translator-path", metavar="PATH", help="path of the ltl2ba or spin binary")
+    p.add_argument("--driver", action="store_true", help="C: also write a stdin test driver")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
+
+
+def load_monitor(args):
+    from ..dsl import load
+    from ..monitors.build import build_monitor
+
+    model = load(args.file)
+    if args.name not in model.monitors:
+        known = ", ".join(model.monitors) or "none"
+        raise BtmError(f"no monitor named {args.name!r}", hint=f"the model's monitors: {known}")
+    decl = model.monitors[args.name]
+    mon = build_monitor(decl, encoding=args.encoding, translator=args.translator,
+                        translator_path=args.translator_path)
+    return model, decl, mon
+
+
+def run(args) -> int:
+    from ..runtime.c_monitor import generate_c_driver, generate_c_monitor
+    from ..runtime.predicates import c_ident
+    from ..runtime.python_monitor import class_name, generate_python_monitor, monitor_variables
+
+    model, decl, mon = load_monitor(args)
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise BtmError(f"{out} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    if args.lang == "python":
+        path = out / f"{c_ident(decl.name)}_monitor.py"
+        path.write_text(generate_python_monitor(decl, mon, model))
+        written.append(path)
+        api = f"class {class_name(decl.name)}: reset(), step(values), test(values), state, verdict"
+    else:
+        h, c = generate_c_monitor(decl, mon, model)
+        p = c_ident(decl.name)
+        for name, text in ((f"{p}_monitor.h", h), (f"{p}_monitor.c", c)):
+            (out / name).write_text(text)
+            written.append(out / name)
+        if args.driver:
+            (out / f"{p}_driver.c").write_text(generate_c_driver(decl, mon, model))
+            written.append(out / f"{p}_driver.c")
+        api = f"{p}_reset / {p}_step / {p}_test / {p}_verdict on {p}_monitor_t"
+    n_states = mon.n_states if mon.encoding == "dfa" else len(mon.buchi.states)
+    print(f"monitor {decl.name}: {mon.encoding} encoding, {n_states} states, {len(mon.atoms)} predicates, "
+          f"reads {', '.join(monitor_variables(decl, mon, model)) or 'nothing'}")
+    for path in written:
+        print(f"  wrote {path} ({path.stat().st_size} bytes)")
+    print(f"  API: {api}")
+    return 0

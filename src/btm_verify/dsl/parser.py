@@ -1,0 +1,898 @@
+"""Parse .bt text into a plain AST (dataclasses with locations).
+
+The grammar is `bt.lark` (LALR(1), contextual lexer). The `_ToAst`
+transformer has one method per grammar rule and builds the dataclasses below;
+nothing here knows what a name means (that is checker.py's job). Syntax errors
+become `BtmError` with file:line:col and the expected tokens in words.
+
+Operators are normalised while building the AST: `!`→not, `&&`→and, `||`→or,
+`->`→implies, `<->`→iff, `[]`→G, `<>`→F, `V`→R, `AG p`→PathE('A', Unop('G', p)).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+import lark
+from lark import Lark, Token, Transformer, v_args
+
+from ..errors import BtmError, Location
+
+# --------------------------------------------------------------------------- AST: expressions
+
+
+@dataclass
+class A:
+    """Base of AST nodes; every node has a `loc`."""
+
+
+@dataclass
+class Num(A):
+    value: int
+    loc: Location
+
+
+@dataclass
+class BoolLit(A):
+    value: bool
+    loc: Location
+
+
+@dataclass
+class Name(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class Call(A):
+    func: str
+    args: list
+    loc: Location
+
+
+@dataclass
+class NodeRef(A):
+    """`success(name@2)`: a node id with an instance number."""
+
+    func: str
+    ref: str
+    loc: Location
+
+
+@dataclass
+class Unop(A):
+    """op: 'not', 'neg', or a temporal 'G' 'F' 'X'."""
+
+    op: str
+    arg: A
+    loc: Location
+
+
+@dataclass
+class Binop(A):
+    """op: + - * div mod == != < <= > >= and or implies iff, temporal U R W."""
+
+    op: str
+    left: A
+    right: A
+    loc: Location
+
+
+@dataclass
+class PathE(A):
+    """CTL path quantifier 'A' | 'E' over a temporal Unop/Binop."""
+
+    quant: str
+    inner: A
+    loc: Location
+
+
+@dataclass
+class IteE(A):
+    cond: A
+    then: A
+    other: A
+    loc: Location
+
+
+@dataclass
+class CaseE(A):
+    """`case subject { items: value, ... else: other }`; subject None = guard case."""
+
+    subject: Optional[A]
+    arms: list  # list of (list of item ASTs, value AST, loc)
+    other: Optional[A]
+    loc: Location
+
+
+@dataclass
+class TupleE(A):
+    items: list
+    loc: Location
+
+
+@dataclass
+class InE(A):
+    lhs: A
+    rhs: A  # SetE | RangeE | other expression (a named set constant)
+    loc: Location
+
+
+@dataclass
+class RangeE(A):
+    lo: A
+    hi: A
+    loc: Location
+
+
+@dataclass
+class SetE(A):
+    items: list
+    loc: Location
+
+
+TEMPORAL_UNARY = {"G", "F", "X"}
+TEMPORAL_BINARY = {"U", "R", "W"}
+
+# --------------------------------------------------------------------------- AST: declarations
+
+
+@dataclass
+class BoolT(A):
+    loc: Location
+
+
+@dataclass
+class NamedT(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class RangeT(A):
+    lo: A
+    hi: A
+    loc: Location
+
+
+@dataclass
+class ModelHeader(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class ConstDecl(A):
+    name: str
+    value: A
+    loc: Location
+
+
+@dataclass
+class EnumDecl(A):
+    name: str
+    members: list  # list of (name, loc)
+    loc: Location
+
+
+@dataclass
+class VarDecl(A):
+    name: str
+    type: A
+    init: Any  # None | ('value', A) | ('any', A | None)
+    env: bool
+    loc: Location
+
+
+@dataclass
+class DefineDecl(A):
+    name: str
+    expr: A
+    loc: Location
+
+
+@dataclass
+class TableDecl(A):
+    name: str
+    params: list  # list of (name, type AST | None, loc)
+    result: A
+    rows: Optional[list]  # list of (key item AST, value AST, loc) for inline tables
+    default: Optional[A]
+    file: Optional[str]
+    file_loc: Optional[Location]
+    loc: Location
+
+
+@dataclass
+class MonitorLtl(A):
+    name: str
+    formula: A
+    loc: Location
+
+
+@dataclass
+class MonitorNever(A):
+    name: str
+    file: str
+    file_loc: Location
+    where: list  # list of (name, expr AST, loc)
+    loc: Location
+
+
+@dataclass
+class CheckDecl(A):
+    name: str
+    expr: A
+    env: bool
+    loc: Location
+
+
+@dataclass
+class ActionDecl(A):
+    name: str
+    body: list
+    loc: Location
+
+
+@dataclass
+class UpdateDecl(A):
+    body: list
+    loc: Location
+
+
+@dataclass
+class PrereqDecl(A):
+    expr: A
+    loc: Location
+
+
+@dataclass
+class SpecDecl(A):
+    name: str
+    kind: str
+    formula: A
+    loc: Location
+
+
+@dataclass
+class ViewDecl(A):
+    name: str
+    items: list  # list of (key, value AST, loc)
+    loc: Location
+
+
+@dataclass
+class TreeDecl(A):
+    root: A
+    loc: Location
+
+
+@dataclass
+class SubtreeDecl(A):
+    name: str
+    root: A
+    loc: Location
+
+
+# --------------------------------------------------------------------------- AST: statements
+
+
+@dataclass
+class SAssign(A):
+    var: str
+    expr: A
+    loc: Location
+
+
+@dataclass
+class SChoose(A):
+    var: str
+    values: Optional[A]  # SetE | RangeE | Name of a set constant | None (whole domain)
+    loc: Location
+
+
+@dataclass
+class SMonitor(A):
+    var: str
+    mode: str
+    monitor: str
+    policy: Optional[str]
+    monitor_loc: Location
+    loc: Location
+
+
+@dataclass
+class SIf(A):
+    cond: A
+    then: list
+    other: list
+    loc: Location
+
+
+@dataclass
+class SReturn(A):
+    expr: A
+    loc: Location
+
+
+# --------------------------------------------------------------------------- AST: tree
+
+
+@dataclass
+class TComposite(A):
+    kind: str  # sequence | selector | parallel
+    mods: list  # list of (word, loc): memory | success_on_all | success_on_one
+    name: Optional[str]
+    children: list
+    loc: Location
+
+
+@dataclass
+class TDecorator(A):
+    kind: str  # inverter | force | repeat | one_shot | not
+    child: A
+    arg: Any  # force: 'failure_is_success'; repeat: Num | Name
+    loc: Location
+    name: Optional[str] = None
+
+
+@dataclass
+class TRef(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class ModelAst:
+    file: str
+    header: Optional[ModelHeader]
+    decls: list = field(default_factory=list)
+
+
+# --------------------------------------------------------------------------- the parser
+
+_OPS = {"!": "not", "&&": "and", "||": "or", "->": "implies", "<->": "iff", "[]": "G", "<>": "F", "V": "R"}
+
+
+@lru_cache(maxsize=1)
+def _lark() -> Lark:
+    grammar = (Path(__file__).parent / "bt.lark").read_text()
+    return Lark(grammar, parser="lalr", lexer="contextual", start=["start", "formula_only"],
+                propagate_positions=True, maybe_placeholders=False)
+
+
+def _op(tok) -> str:
+    s = str(tok.children[0]) if isinstance(tok, lark.Tree) else str(tok)
+    return _OPS.get(s, s)
+
+
+class _ToAst(Transformer):
+    """lark parse tree → AST. `where(line, col)` turns positions into Locations."""
+
+    def __init__(self, where: Callable[[int, int], Location], file: str, parse_formula):
+        super().__init__(visit_tokens=False)
+        self.where = where
+        self.file = file
+        self.parse_formula = parse_formula
+
+    def _loc(self, meta_or_tok) -> Location:
+        if isinstance(meta_or_tok, Token):
+            return self.where(meta_or_tok.line, meta_or_tok.column)
+        if getattr(meta_or_tok, "empty", False):
+            return self.where(1, 1)
+        return self.where(meta_or_tok.line, meta_or_tok.column)
+
+    # ----- top level
+    @v_args(meta=True)
+    def start(self, meta, ch):
+        header = ch[0] if ch and isinstance(ch[0], ModelHeader) else None
+        decls = []
+        for d in ch[1:] if header else ch:
+            decls.extend(d if isinstance(d, list) else [d])
+        return ModelAst(self.file, header, decls)
+
+    def formula_only(self, ch):
+        return ch[0]
+
+    @v_args(meta=True)
+    def model_header(self, meta, ch):
+        return ModelHeader(str(ch[0]), self._loc(meta))
+
+    @v_args(meta=True)
+    def const_decl(self, meta, ch):
+        return ConstDecl(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def enum_decl(self, meta, ch):
+        return EnumDecl(str(ch[0]), [(str(t), self._loc(t)) for t in ch[1:]], self._loc(ch[0]))
+
+    def _vars(self, ch, env):
+        for d in ch:
+            d.env = env
+        return list(ch)
+
+    def blackboard_decl(self, ch):
+        return self._vars(ch, False)
+
+    def environment_decl(self, ch):
+        return self._vars(ch, True)
+
+    @v_args(meta=True)
+    def var_decl(self, meta, ch):
+        init = ch[2] if len(ch) > 2 else None
+        return VarDecl(str(ch[0]), ch[1], init, False, self._loc(ch[0]))
+
+    def init_value(self, ch):
+        return ("value", ch[0])
+
+    def init_any(self, ch):
+        return ("any", ch[0] if ch else None)
+
+    @v_args(meta=True)
+    def bool_type(self, meta, ch):
+        return BoolT(self._loc(meta))
+
+    @v_args(meta=True)
+    def named_type(self, meta, ch):
+        return NamedT(str(ch[0]), self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def range_type(self, meta, ch):
+        return RangeT(ch[0], ch[1], self._loc(meta))
+
+    @v_args(meta=True)
+    def define_decl(self, meta, ch):
+        return DefineDecl(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def table_decl(self, meta, ch):
+        name, *params, result, src = ch
+        kind, rows, default, file, file_loc = src
+        return TableDecl(str(name), params, result, rows, default, file, file_loc, self._loc(name))
+
+    def param_untyped(self, ch):
+        return (str(ch[0]), None, self._loc(ch[0]))
+
+    def param_typed(self, ch):
+        return (str(ch[0]), ch[1], self._loc(ch[0]))
+
+    def table_inline(self, ch):
+        rows = [c for c in ch if not (isinstance(c, tuple) and c[0] == "else")]
+        default = [c[1] for c in ch if isinstance(c, tuple) and c[0] == "else"]
+        return ("inline", rows, default[0] if default else None, None, None)
+
+    @v_args(meta=True)
+    def table_row(self, meta, ch):
+        return (ch[0], ch[1], self._loc(meta))
+
+    def table_else(self, ch):
+        return ("else", ch[0])
+
+    def table_file(self, ch):
+        tok = ch[0]
+        return ("file", None, ch[1] if len(ch) > 1 else None, str(tok)[1:-1], self._loc(tok))
+
+    @v_args(meta=True)
+    def neg_int(self, meta, ch):
+        return Num(-int(ch[0]), self._loc(meta))
+
+    @v_args(meta=True)
+    def monitor_ltl(self, meta, ch):
+        return MonitorLtl(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def monitor_never(self, meta, ch):
+        tok = ch[1]
+        where = ch[2] if len(ch) > 2 else []
+        return MonitorNever(str(ch[0]), str(tok)[1:-1], self._loc(tok), where, self._loc(ch[0]))
+
+    def where_clause(self, ch):
+        return list(ch)
+
+    def where_item(self, ch):
+        return (str(ch[0]), ch[1], self._loc(ch[0]))
+
+    def formula_src(self, ch):
+        c = ch[0]
+        if isinstance(c, Token) and c.type == "STRING":
+            return self.parse_formula(c)
+        return c
+
+    @v_args(meta=True)
+    def check_decl(self, meta, ch):
+        return CheckDecl(str(ch[0]), ch[1], False, self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def env_check_decl(self, meta, ch):
+        return CheckDecl(str(ch[0]), ch[1], True, self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def action_decl(self, meta, ch):
+        return ActionDecl(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def update_decl(self, meta, ch):
+        return UpdateDecl(ch[0], self._loc(meta))
+
+    @v_args(meta=True)
+    def prereq_decl(self, meta, ch):
+        return PrereqDecl(ch[0], self._loc(meta))
+
+    @v_args(meta=True)
+    def spec_decl(self, meta, ch):
+        return SpecDecl(str(ch[0]), _op(ch[1]), ch[2], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def view_decl(self, meta, ch):
+        return ViewDecl(str(ch[0]), list(ch[1:]), self._loc(ch[0]))
+
+    def view_item(self, ch):
+        return (str(ch[0]), ch[1], self._loc(ch[0]))
+
+    # ----- statements
+    def block(self, ch):
+        return list(ch)
+
+    @v_args(meta=True)
+    def assign(self, meta, ch):
+        return SAssign(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def choose(self, meta, ch):
+        return SChoose(str(ch[0]), ch[1] if len(ch) > 1 else None, self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def monitor_stmt(self, meta, ch):
+        policy = _op(ch[3]) if len(ch) > 3 else None
+        return SMonitor(str(ch[0]), _op(ch[1]), str(ch[2]), policy, self._loc(ch[2]), self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def if_stmt(self, meta, ch):
+        other = ch[2] if len(ch) > 2 else []
+        if isinstance(other, SIf):
+            other = [other]
+        return SIf(ch[0], ch[1], other, self._loc(meta))
+
+    @v_args(meta=True)
+    def return_stmt(self, meta, ch):
+        return SReturn(ch[0], self._loc(meta))
+
+    # ----- trees
+    @v_args(meta=True)
+    def tree_decl(self, meta, ch):
+        return TreeDecl(ch[0], self._loc(meta))
+
+    @v_args(meta=True)
+    def subtree_decl(self, meta, ch):
+        return SubtreeDecl(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def composite(self, meta, ch):
+        kind = _op(ch[0])
+        kind = "selector" if kind == "fallback" else kind
+        mods, name, kids = [], None, []
+        for c in ch[1:]:
+            if isinstance(c, lark.Tree) and c.data == "comp_mod":
+                mods.append((str(c.children[0]), self._loc(c.children[0])))
+            elif isinstance(c, Token) and c.type == "NAME":
+                if name is not None:
+                    raise BtmError(f"{kind} has two names, '{name}' and '{c}'", self._loc(c),
+                                   "a composite has at most one name: `sequence NAME { … }`")
+                name = str(c)
+            else:
+                kids.append(c)
+        return TComposite(kind, mods, name, kids, self._loc(meta))
+
+    @v_args(meta=True)
+    def inverter(self, meta, ch):
+        return TDecorator("inverter", ch[0], None, self._loc(meta))
+
+    @v_args(meta=True)
+    def tnot(self, meta, ch):
+        return TDecorator("not", ch[0], None, self._loc(meta))
+
+    @v_args(meta=True)
+    def force(self, meta, ch):
+        return TDecorator("force", ch[1], _op(ch[0]), self._loc(meta))
+
+    @v_args(meta=True)
+    def repeat(self, meta, ch):
+        tok = ch[0]
+        arg = Num(int(tok), self._loc(tok)) if tok.type == "INT" else Name(str(tok), self._loc(tok))
+        return TDecorator("repeat", ch[1], arg, self._loc(meta))
+
+    @v_args(meta=True)
+    def one_shot(self, meta, ch):
+        return TDecorator("one_shot", ch[0], None, self._loc(meta))
+
+    @v_args(meta=True)
+    def tref(self, meta, ch):
+        return TRef(str(ch[0]), self._loc(ch[0]))
+
+    # ----- expressions
+    @v_args(meta=True)
+    def ite(self, meta, ch):
+        return IteE(ch[0], ch[1], ch[2], self._loc(meta))
+
+    def _chain(self, meta, ch):
+        # left-associative chain: a op b op c
+        acc = ch[0]
+        for i in range(1, len(ch), 2):
+            acc = Binop(_op(ch[i]), acc, ch[i + 1], acc.loc)
+        return acc
+
+    @v_args(meta=True)
+    def iff_e(self, meta, ch):
+        return self._chain(meta, ch)
+
+    @v_args(meta=True)
+    def imp_e(self, meta, ch):
+        return Binop("implies", ch[0], ch[2], ch[0].loc)
+
+    @v_args(meta=True)
+    def or_e(self, meta, ch):
+        return self._chain(meta, ch)
+
+    @v_args(meta=True)
+    def and_e(self, meta, ch):
+        return self._chain(meta, ch)
+
+    @v_args(meta=True)
+    def until_e(self, meta, ch):
+        return Binop(_op(ch[1]), ch[0], ch[2], ch[0].loc)
+
+    @v_args(meta=True)
+    def not_e(self, meta, ch):
+        return Unop("not", ch[1], self._loc(meta))
+
+    @v_args(meta=True)
+    def tunary(self, meta, ch):
+        op = _op(ch[0])
+        loc = self._loc(meta)
+        if len(op) == 2:  # AG AF AX EG EF EX
+            return PathE(op[0], Unop(op[1], ch[1], loc), loc)
+        return Unop(op, ch[1], loc)
+
+    @v_args(meta=True)
+    def comparison(self, meta, ch):
+        return Binop(_op(ch[1]), ch[0], ch[2], ch[0].loc)
+
+    @v_args(meta=True)
+    def in_e(self, meta, ch):
+        return InE(ch[0], ch[1], ch[0].loc)
+
+    @v_args(meta=True)
+    def sum(self, meta, ch):
+        return self._chain(meta, ch)
+
+    @v_args(meta=True)
+    def product(self, meta, ch):
+        return self._chain(meta, ch)
+
+    @v_args(meta=True)
+    def neg_e(self, meta, ch):
+        arg = ch[0]
+        loc = self._loc(meta)
+        if isinstance(arg, Num):
+            return Num(-arg.value, loc)
+        return Unop("neg", arg, loc)
+
+    def int_lit(self, ch):
+        return Num(int(ch[0]), self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def true_lit(self, meta, ch):
+        return BoolLit(True, self._loc(meta))
+
+    @v_args(meta=True)
+    def false_lit(self, meta, ch):
+        return BoolLit(False, self._loc(meta))
+
+    def name_e(self, ch):
+        return Name(str(ch[0]), self._loc(ch[0]))
+
+    def call_e(self, ch):
+        return Call(str(ch[0]), list(ch[1:]), self._loc(ch[0]))
+
+    def call_ref(self, ch):
+        return NodeRef(str(ch[0]), str(ch[1]), self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def tuple_e(self, meta, ch):
+        return TupleE(list(ch), self._loc(meta))
+
+    @v_args(meta=True)
+    def ctl_until(self, meta, ch):
+        return PathE(_op(ch[0]), ch[1], self._loc(meta))
+
+    @v_args(meta=True)
+    def case_e(self, meta, ch):
+        subject = None
+        rest = list(ch)
+        if rest and not (isinstance(rest[0], tuple)):
+            subject = rest.pop(0)
+        arms = [a for a in rest if a[0] == "arm"]
+        other = [a[1] for a in rest if a[0] == "else"]
+        return CaseE(subject, [(a[1], a[2], a[3]) for a in arms], other[0] if other else None,
+                     self._loc(meta))
+
+    @v_args(meta=True)
+    def case_arm(self, meta, ch):
+        return ("arm", list(ch[:-1]), ch[-1], self._loc(meta))
+
+    def case_else(self, ch):
+        return ("else", ch[0])
+
+    @v_args(meta=True)
+    def set_lit(self, meta, ch):
+        return SetE([c for c in ch if c is not None], self._loc(meta))
+
+    @v_args(meta=True)
+    def range(self, meta, ch):
+        return RangeE(ch[0], ch[1], self._loc(meta))
+
+
+# --------------------------------------------------------------------------- errors
+
+_WORDS = {
+    "NAME": "a name",
+    "DECLNAME": "a declaration 'name: type'",
+    "ASSIGNNAME": "an assignment 'name := …'",
+    "NODEREF": "a node id like 'name@2'",
+    "INT": "a number",
+    "STRING": 'a quoted "string"',
+    "$END": "the end of the file",
+}
+
+
+def _words(names) -> list[str]:
+    parser = _lark()
+    out = set()
+    for n in names:
+        if n in _WORDS:
+            out.add(_WORDS[n])
+            continue
+        try:
+            pat = parser.get_terminal(n).pattern
+        except KeyError:
+            out.add(n.lower())
+            continue
+        if isinstance(pat, lark.lexer.PatternStr):
+            out.add(f"'{pat.value}'")
+        else:
+            out.add(n.lower())
+    return sorted(out, key=lambda w: (not w[0].isalpha(), w))
+
+
+_EXPR_START = {"NAME", "INT", "LPAR", "MINUS", "NOT", "BANG", "CASE", "TRUE", "FALSE", "IF", "A", "E",
+               "G", "F", "X", "AG", "AF", "AX", "EG", "EF", "EX", "LSQB", "__ANON_0", "__ANON_1"}
+
+
+def _expected_text(names) -> str:
+    names = set(names)
+    parser = _lark()
+    starts = set()
+    for n in names:
+        try:
+            pat = parser.get_terminal(n).pattern
+        except KeyError:
+            continue
+        if n in ("NAME", "INT") or (isinstance(pat, lark.lexer.PatternStr) and pat.value in (
+                "(", "-", "not", "!", "case", "true", "false", "if", "A", "E", "G", "F", "X",
+                "AG", "AF", "AX", "EG", "EF", "EX", "[]", "<>")):
+            starts.add(n)
+    words = []
+    if "NAME" in starts and "INT" in starts and len(starts) >= 4:
+        names -= starts
+        words.append("an expression")
+    words += _words(names)
+    if len(words) > 10:
+        words = [w for w in words if not w.startswith("'") or w[1:-1].isalpha()][:10] + ["…"]
+    return ", ".join(words)
+
+
+def _syntax_error(exc: lark.exceptions.UnexpectedInput, where) -> BtmError:
+    loc = where(max(exc.line, 1) if exc.line not in (None, -1) else 1,
+                max(exc.column, 1) if exc.column not in (None, -1) else 1)
+    if isinstance(exc, lark.exceptions.UnexpectedCharacters):
+        ch = exc.char
+        allowed = exc.allowed or set()
+        hint = f"expected {_expected_text(allowed)}" if allowed else None
+        return BtmError(f"unexpected character {ch!r}", loc, hint)
+    if isinstance(exc, lark.exceptions.UnexpectedEOF):
+        return BtmError("unexpected end of the file", loc,
+                        f"expected {_expected_text(exc.expected)}")
+    if isinstance(exc, lark.exceptions.UnexpectedToken):
+        tok = exc.token
+        expected = exc.accepts or exc.expected
+        if tok.type == "$END":
+            what = "unexpected end of the file"
+            # point at the end of the text rather than at 1:1
+        else:
+            what = f"unexpected {str(tok)!r}"
+        hint = f"expected {_expected_text(expected)}" if expected else None
+        return BtmError(what, loc, hint)
+    return BtmError(f"syntax error: {exc}", loc)
+
+
+@lru_cache(maxsize=1)
+def reserved_words() -> frozenset:
+    """Every keyword of the language (they cannot be used as names)."""
+    import re
+
+    out = set()
+    for t in _lark().terminals:
+        if isinstance(t.pattern, lark.lexer.PatternStr) and re.fullmatch(r"[A-Za-z_]\w*", t.pattern.value):
+            out.add(t.pattern.value)
+    return frozenset(out)
+
+
+def _reserved_hint(err: BtmError, exc, text: str) -> None:
+    """If a reserved word stands where a name was probably meant, say so."""
+    import re
+
+    pos = getattr(exc, "pos_in_stream", None)
+    tok = getattr(exc, "token", None)
+    if tok is not None and getattr(tok, "start_pos", None) is not None:
+        pos = tok.start_pos
+    if pos is None:
+        return
+    words = []
+    if tok is not None and str(tok) in reserved_words():
+        words.append(str(tok))
+    before = re.search(r"([A-Za-z_]\w*)\s*$", text[:pos])
+    if before and before.group(1) in reserved_words():
+        words.append(before.group(1))
+    for w in words:
+        if w in ("A", "E", "G", "F", "X", "U", "R", "W", "V") or (tok is not None and str(tok) == w):
+            note = f"'{w}' is a reserved word and cannot be used as a name"
+            err.hint = f"{err.hint}; {note}" if err.hint else note
+            return
+
+
+def _end_location(text: str, where) -> Callable:
+    lines = text.split("\n")
+    return where(len(lines), len(lines[-1]) + 1)
+
+
+def parse(text: str, file: str = "<string>") -> ModelAst:
+    """Parse a whole .bt text into a `ModelAst`. Raises BtmError on syntax errors."""
+
+    def where(line, col):
+        return Location(file, line, col)
+
+    return _parse(text, file, where, "start")
+
+
+def _parse(text, file, where, start):
+    def parse_formula(tok: Token):
+        inner = str(tok)[1:-1]
+        line0, col0 = tok.line, tok.column + 1
+
+        def where2(line, col):
+            return Location(file, line0 + line - 1, (col0 + col - 1) if line == 1 else col)
+
+        return _parse(inner, file, where2, "formula_only")
+
+    lk = _lark()
+    try:
+        tree = lk.parse(text, start=start)
+    except lark.exceptions.UnexpectedInput as exc:
+        err = _syntax_error(exc, where)
+        _reserved_hint(err, exc, text)
+        if isinstance(exc, (lark.exceptions.UnexpectedEOF,)) or (
+            isinstance(exc, lark.exceptions.UnexpectedToken) and exc.token.type == "$END"
+        ):
+            err.loc = _end_location(text, where)
+        raise err from None
+    except lark.exceptions.LarkError as exc:  # pragma: no cover - defensive
+        raise BtmError(f"syntax error: {exc}", where(1, 1)) from None
+    try:
+        return _ToAst(where, file, parse_formula).transform(tree)
+    except lark.exceptions.VisitError as exc:
+        if isinstance(exc.orig_exc, BtmError):
+            raise exc.orig_exc from None
+        raise

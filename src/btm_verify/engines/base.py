@@ -1,0 +1,249 @@
+"""The shared base of the engine proxies (one subclass per model checker).
+
+In the style of Amaranth's toolchain proxies: an :class:`Engine` subclass knows
+its binary names, its banner, its prompt and which shell command implements
+which method. Everything that differs between NuSMV and nuXmv lives in the
+subclasses (nusmv.py, nuxmv.py); the runners (batch.py, interactive.py) only
+ask the engine object for command lines.
+"""
+from __future__ import annotations
+
+import copy
+import os
+import re
+import shutil
+import subprocess
+from functools import lru_cache
+from pathlib import Path
+from typing import Callable, ClassVar, Iterable, Sequence
+
+from ..errors import BtmError, EngineError
+from .results import KINDS, METHODS, Property, PropertyResult
+
+#: default BMC bound (NuSMV's own `bmc_length` default)
+DEFAULT_BOUND = 10
+
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_$#\-]*$")
+
+Progress = Callable[[PropertyResult], None]
+
+
+class Engine:
+    """A model checker binary with its version and probed capabilities.
+
+    Subclasses set `name`, `binary_names`, `banner_word`, `prompt` and may
+    override the command builders. Capabilities are a subset of
+    {'bdd', 'bmc', 'ic3', 'msat', 'ltl_ic3'} found by running `help`.
+    """
+
+    name: ClassVar[str] = "?"
+    binary_names: ClassVar[tuple[str, ...]] = ()
+    banner_word: ClassVar[str] = "?"   # "This is <banner_word> 2.5.4"
+    prompt: ClassVar[str] = "? > "
+    #: env var holding an explicit path of this engine's binary (nuXmv: NUXMV)
+    path_env: ClassVar[str | None] = None
+
+    def __init__(self, path: Path, version: str, capabilities: frozenset[str],
+                 commands: frozenset[str] = frozenset()):
+        self.path = Path(path)
+        self.version = version
+        self.capabilities = capabilities
+        self.commands = commands
+
+    def __repr__(self) -> str:
+        caps = ",".join(sorted(self.capabilities))
+        return f"<{type(self).__name__} {self.version} at {self.path} [{caps}]>"
+
+    # --- discovery ----------------------------------------------------------------------------
+
+    @classmethod
+    def default_paths(cls) -> list[Path]:
+        """Where to look when no explicit path is given, in order (existing files only)."""
+        out: list[Path] = []
+        if cls.path_env and os.environ.get(cls.path_env):
+            out.append(Path(os.environ[cls.path_env]).expanduser())
+        for b in cls.binary_names:
+            found = shutil.which(b)
+            if found:
+                out.append(Path(found))
+        return out
+
+    @classmethod
+    def probe(cls, path: Path) -> "Engine":
+        """Run the binary once (`help`, `quit`) to read its banner and command list."""
+        banner, commands = _probe(str(Path(path).resolve()))
+        m = re.search(rf"This is {re.escape(cls.banner_word)} (\S+)", banner)
+        if not m:
+            raise EngineError(f"{path} does not look like {cls.banner_word} (no banner)")
+        return cls(Path(path), m.group(1), cls.capabilities_from(commands), commands)
+
+    @classmethod
+    def capabilities_from(cls, commands: Iterable[str]) -> frozenset[str]:
+        c = set(commands)
+        caps = set()
+        if {"go", "check_invar", "check_ltlspec", "check_ctlspec"} <= c:
+            caps.add("bdd")
+        if {"go_bmc", "check_ltlspec_bmc", "check_invar_bmc"} <= c:
+            caps.add("bmc")
+        if "check_invar_ic3" in c:
+            caps.add("ic3")
+        if "check_ltlspec_ic3" in c:
+            caps.add("ltl_ic3")
+        if "go_msat" in c:
+            caps.add("msat")
+        return frozenset(caps)
+
+    # --- methods and commands -----------------------------------------------------------------
+
+    def resolve_method(self, method: str, kind: str) -> str:
+        """The concrete method ('bdd' | 'bmc' | 'ic3') used for a property of `kind`."""
+        if method not in METHODS:
+            raise BtmError(f"unknown method {method!r}", hint=f"use one of {', '.join(METHODS)}")
+        if kind not in KINDS:
+            raise BtmError(f"unknown property kind {kind!r}")
+        if method == "auto":
+            return self.auto_method(kind)
+        if method == "bdd":
+            self._need("bdd")
+            return "bdd"
+        if kind == "ctl":
+            raise BtmError(f"method {method} cannot check CTL properties", hint="use --method bdd or auto")
+        if method == "bmc":
+            self._need("bmc")
+            return "bmc"
+        # ic3
+        self._need("ltl_ic3" if kind == "ltl" else "ic3", method="ic3")
+        return "ic3"
+
+    def auto_method(self, kind: str) -> str:
+        return "bdd"
+
+    def _need(self, cap: str, method: str | None = None) -> None:
+        if cap not in self.capabilities:
+            raise BtmError(f"{self.name} {self.version} at {self.path} cannot use method "
+                           f"{method or cap}", hint="see `btm-verify engine status`")
+
+    def build_commands(self, methods: Iterable[str]) -> list[str]:
+        """Commands that build what the given methods need, once per session."""
+        ms = set(methods)
+        cmds: list[str] = []
+        if "bdd" in ms or not ms:
+            cmds.append("go")
+        if ms & {"bmc", "ic3"}:
+            cmds.append("go_bmc")  # after `go` it only adds the boolean model
+        return cmds
+
+    def check_command(self, prop: Property, method: str, bound: int | None) -> str:
+        """The shell command that checks one property by name."""
+        name = self.quote_name(prop.name)
+        if method == "bdd":
+            return {"invariant": f"check_invar -P {name}",
+                    "ltl": f"check_ltlspec -P {name}",
+                    "ctl": f"check_ctlspec -P {name}"}[prop.kind]
+        k = DEFAULT_BOUND if bound is None else int(bound)
+        if method == "bmc":
+            if prop.kind == "invariant":
+                # een-sorensson: a real counterexample of minimal length, or a proof by
+                # k-induction; "classic" gives 1-step induction "cannot prove" traces
+                return f"check_invar_bmc -a een-sorensson -k {k} -P {name}"
+            return f"check_ltlspec_bmc -k {k} -P {name}"
+        return self.ic3_command(prop, name, bound)
+
+    def ic3_command(self, prop: Property, name: str, bound: int | None) -> str:
+        raise BtmError(f"{self.name} has no IC3 engine")
+
+    @staticmethod
+    def quote_name(name: str) -> str:
+        if not _IDENT.match(name):
+            raise BtmError(f"property name {name!r} is not an SMV identifier")
+        return name
+
+    def effective_bound(self, method: str, bound: int | None) -> int | None:
+        if method == "bmc":
+            return DEFAULT_BOUND if bound is None else int(bound)
+        if method == "ic3":
+            return None if bound is None else int(bound)
+        return None
+
+    # --- running ------------------------------------------------------------------------------
+
+    def batch_argv(self, script: Path, smv: Path) -> list[str]:
+        return [str(self.path), "-source", str(script), str(smv)]
+
+    def interactive_argv(self, smv: Path) -> list[str]:
+        return [str(self.path), "-int", str(smv)]
+
+    def check(self, smv_path, properties: Sequence[Property], method: str = "auto",
+              bound: int | None = None, timeout: float | None = None,
+              interactive: bool = False, on_progress: Progress | None = None,
+              memory_limit: int | None = None) -> list[PropertyResult]:
+        """Check `properties` (named in the .smv) and return one result per property, in order.
+
+        `timeout` (seconds) applies to each step separately: the model build and
+        every single check. `memory_limit` (MiB) caps the engine's address space. On a
+        timeout, crash or unreadable output an
+        :class:`EngineError` is raised whose `partial` holds the results so far.
+        """
+        props = [p if isinstance(p, Property) else Property(*p) for p in properties]
+        # NuSMV never re-checks a property whose status it knows (it prints nothing):
+        # check each name once and repeat its result for duplicates
+        unique = list(dict.fromkeys(props))
+        if len({p.name for p in unique}) != len(unique):
+            raise BtmError("the same property name is given with two different kinds")
+        if interactive:
+            from .interactive import run_interactive
+            got = run_interactive(self, Path(smv_path), unique, method, bound, timeout,
+                                  on_progress, memory_limit)
+        else:
+            from .batch import run_batch
+            got = run_batch(self, Path(smv_path), unique, method, bound, timeout, on_progress,
+                            memory_limit)
+        by_name = {r.name: r for r in got}
+        out, seen = [], set()
+        for p in props:
+            out.append(copy.copy(by_name[p.name]) if p.name in seen else by_name[p.name])
+            seen.add(p.name)
+        return out
+
+    def session(self, smv_path, method: str = "auto", kinds: Iterable[str] = KINDS,
+                timeout: float | None = None, memory_limit: int | None = None):
+        """An interactive session (context manager) that builds the model once."""
+        from .interactive import InteractiveSession
+        methods, refused = set(), None
+        for k in kinds:
+            try:
+                methods.add(self.resolve_method(method, k))
+            except BtmError as exc:  # e.g. bmc for CTL: only checks of other kinds then
+                refused = exc
+        if not methods:
+            raise refused
+        return InteractiveSession(self, Path(smv_path), methods, timeout=timeout, method=method,
+                                  memory_limit=memory_limit)
+
+
+@lru_cache(maxsize=16)
+def _probe_cached(path: str, mtime: float) -> tuple[str, frozenset[str]]:
+    env = dict(os.environ, TERM="dumb")
+    try:
+        out = subprocess.run([path, "-int"], input="help\nquit\n", capture_output=True,
+                             text=True, timeout=30, env=env, start_new_session=True)
+    except subprocess.TimeoutExpired:
+        raise EngineError(f"{path} did not answer `help` within 30 s") from None
+    except OSError as exc:
+        raise EngineError(f"cannot run {path}: {exc.strerror}") from None
+    text = out.stdout + "\n" + out.stderr
+    commands = set()
+    for line in out.stdout.splitlines():
+        line = re.sub(r"^\s*\S+ > ", "", line)  # the prompt glued to the first line
+        for word in line.split():
+            if re.match(r"^[a-z][a-z0-9_]*$", word):
+                commands.add(word)
+    return text, frozenset(commands)
+
+
+def _probe(path: str) -> tuple[str, frozenset[str]]:
+    try:
+        mtime = os.stat(path).st_mtime
+    except OSError as exc:
+        raise EngineError(f"cannot run {path}: {exc.strerror}") from None
+    return _probe_cached(path, mtime)

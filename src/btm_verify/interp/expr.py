@@ -1,0 +1,148 @@
+"""Evaluation of checked `dsl.model` expressions.
+
+`compile_expr(e, tables)` turns an `Expr` into a Python closure
+``fn(values, statuses) -> value``: ``values`` maps variable names to their
+current stage, ``statuses`` maps node ids to the status of the tick being
+judged (only `NodeStatus`, which appears in specs only, reads it).
+
+Integer division truncates toward zero and `mod` takes the dividend's sign
+(C, NuSMV 2.5.4): ``-7 div 2 = -3``, ``-7 mod 2 = -1``, ``7 mod -2 = 1``.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from ..dsl import model as m
+from ..errors import BtmError, InternalError
+
+
+class EvalError(BtmError):
+    """A run-time fault of the model: division by zero, a value out of its
+    variable's domain, a table key without a row."""
+
+
+def div_trunc(a: int, b: int) -> int:
+    if b == 0:
+        raise EvalError("division by zero")
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b > 0) or a == 0 else -q
+
+
+def mod_trunc(a: int, b: int) -> int:
+    return a - b * div_trunc(a, b)
+
+
+_INT_OPS = {
+    "+": lambda a, b: a + b,
+    "-": lambda a, b: a - b,
+    "*": lambda a, b: a * b,
+    "div": div_trunc,
+    "mod": mod_trunc,
+    "min": min,
+    "max": max,
+    "==": lambda a, b: a == b,
+    "!=": lambda a, b: a != b,
+    "<": lambda a, b: a < b,
+    "<=": lambda a, b: a <= b,
+    ">": lambda a, b: a > b,
+    ">=": lambda a, b: a >= b,
+    "iff": lambda a, b: a == b,
+}
+
+Fn = Callable[[dict, dict], object]
+
+
+def compile_expr(e: m.Expr, tables: dict) -> Fn:
+    """Compile `e` (see module doc)."""
+    if isinstance(e, m.Lit):
+        v = e.value
+        return lambda vals, sts: v
+    if isinstance(e, m.Var):
+        name = e.name
+
+        def var(vals, sts):
+            try:
+                return vals[name]
+            except KeyError:
+                raise InternalError(f"interpreter: unknown variable {name!r}") from None
+        return var
+    if isinstance(e, m.Unary):
+        a = compile_expr(e.arg, tables)
+        if e.op == "not":
+            return lambda vals, sts: not a(vals, sts)
+        if e.op == "neg":
+            return lambda vals, sts: -a(vals, sts)
+        if e.op == "abs":
+            return lambda vals, sts: abs(a(vals, sts))
+        raise InternalError(f"interpreter: unknown unary operator {e.op!r}")
+    if isinstance(e, m.Binary):
+        a = compile_expr(e.left, tables)
+        b = compile_expr(e.right, tables)
+        op = e.op
+        if op == "and":
+            return lambda vals, sts: bool(a(vals, sts)) and bool(b(vals, sts))
+        if op == "or":
+            return lambda vals, sts: bool(a(vals, sts)) or bool(b(vals, sts))
+        if op == "implies":
+            return lambda vals, sts: (not a(vals, sts)) or bool(b(vals, sts))
+        f = _INT_OPS.get(op)
+        if f is None:
+            raise InternalError(f"interpreter: unknown binary operator {op!r}")
+        where = f" at {e.loc}" if e.loc else ""
+
+        if op in ("div", "mod"):
+            def divmod_(vals, sts):
+                try:
+                    return f(a(vals, sts), b(vals, sts))
+                except EvalError as exc:
+                    raise EvalError(f"{exc.message}{where}", e.loc) from None
+            return divmod_
+        return lambda vals, sts: f(a(vals, sts), b(vals, sts))
+    if isinstance(e, m.Ite):
+        c = compile_expr(e.cond, tables)
+        t = compile_expr(e.then, tables)
+        o = compile_expr(e.other, tables)
+        return lambda vals, sts: t(vals, sts) if c(vals, sts) else o(vals, sts)
+    if isinstance(e, m.InSet):
+        elems = [compile_expr(x, tables) for x in e.elems]
+        members = e.members
+        return lambda vals, sts: tuple(x(vals, sts) for x in elems) in members
+    if isinstance(e, m.TableCall):
+        try:
+            table = tables[e.table]
+        except KeyError:
+            raise InternalError(f"interpreter: unknown table {e.table!r}") from None
+        args = [compile_expr(x, tables) for x in e.args]
+
+        def call(vals, sts):
+            key = tuple(x(vals, sts) for x in args)
+            v = table.lookup(key)
+            if v is None:
+                raise EvalError(f"table {table.name} has no row for {key}", e.loc)
+            return v
+        return call
+    if isinstance(e, m.NodeStatus):
+        node, status = e.node, e.status
+
+        def node_status(vals, sts):
+            if sts is None:
+                raise InternalError("node-status atom evaluated without a tick")
+            s = sts.get(node)
+            return s is not None if status == "active" else s == status
+        return node_status
+    raise InternalError(f"interpreter: cannot evaluate {type(e).__name__}")
+
+
+def evaluate(e: m.Expr, values: dict, statuses: dict | None = None, tables: dict | None = None):
+    """One-off evaluation (compiles each time; the interpreter caches)."""
+    return compile_expr(e, tables or {})(values, statuses)
+
+
+def in_domain(t: m.Type, v) -> bool:
+    if isinstance(t, m.IntType):
+        return isinstance(v, int) and not isinstance(v, bool) and t.lo <= v <= t.hi
+    if isinstance(t, m.BoolType):
+        return isinstance(v, bool)
+    if isinstance(t, m.EnumType):
+        return v in t.members
+    return True

@@ -1,0 +1,499 @@
+"""The independent interpreter of a checked `Model` (the oracle for the SMV lowering).
+
+It reads only `dsl.model` and the monitor objects (`monitors.base`); it never
+imports the IR, the SMV emitter or the trace reader, so a counterexample
+replayed through it is checked by code that shares nothing with the code
+that produced it.
+
+One call of `Interpreter.tick` is one tick (`dsl/model.py`, "Tick semantics"):
+
+1. the prerequisite (if any) is evaluated on the pre-tick state; if false,
+   the tree is not ticked: every status is None and every node memory is
+   forgotten exactly as for a node that was not ticked (see below);
+2. else the root is ticked once; nodes follow their docstrings in
+   `dsl/model.py`; statements run in order and each write makes a new
+   stage that every later read in the tick sees;
+3. the `environment` statements run (always, also when the prerequisite
+   was false) and see the tick's stages;
+4. the last stage of each variable is its next value; node memories follow
+   `NodeMemory`: kept (updated) iff the node was ticked and returned
+   running, else reset — except OneShot, whose memory changes only when its
+   child completes; monitor states are those after the last `commit`.
+"""
+from __future__ import annotations
+
+import itertools
+import random as _random
+from typing import Iterator, Mapping
+
+from ..dsl import model as m
+from ..errors import BtmError, InternalError
+from .events import (Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped,
+                     TickResult, Write)
+from .expr import EvalError, compile_expr, in_domain
+from .state import State
+
+SUCCESS, FAILURE, RUNNING = "success", "failure", "running"
+
+
+class MissingChoice(BtmError):
+    """`tick` needed a choice value that the caller did not give."""
+
+    def __init__(self, name: str):
+        super().__init__(f"no value given for choice {name!r}")
+        self.name = name
+
+
+class _NeedChoice(Exception):
+    def __init__(self, name: str):
+        self.name = name
+
+
+class _Strict(Mapping):
+    """Choices for enumeration: a missing one interrupts the tick."""
+
+    def __init__(self, d):
+        self.d = d
+
+    def __getitem__(self, k):
+        try:
+            return self.d[k]
+        except KeyError:
+            raise _NeedChoice(k) from None
+
+    def __iter__(self):
+        return iter(self.d)
+
+    def __len__(self):
+        return len(self.d)
+
+
+def _stmts(body):
+    for s in body:
+        yield s
+        if isinstance(s, m.If):
+            yield from _stmts(s.then)
+            yield from _stmts(s.other)
+
+
+def monitors_used(model: m.Model) -> list[str]:
+    """Names of the monitors that some monitor statement (tree or environment) uses."""
+    out = []
+    bodies = [n.body for n in m.walk(model.root) if isinstance(n, m.Action)]
+    bodies.append(model.environment)
+    for body in bodies:
+        for s in _stmts(body):
+            if isinstance(s, m.MonitorStmt) and s.monitor not in out:
+                out.append(s.monitor)
+    return out
+
+
+class _Tick:
+    """The working data of one tick."""
+
+    __slots__ = ("values", "stages", "events", "statuses", "new_mem", "mon", "choices",
+                 "used", "status")
+
+    def __init__(self, state: State, choices, statuses):
+        self.values = state.values_dict()
+        self.stages = {k: [v] for k, v in state.vars}
+        self.events = []
+        self.statuses = statuses
+        self.new_mem = {}
+        self.mon = dict(state.monitors)
+        self.choices = choices
+        self.used = {}
+        self.status = None  # the current action's decided status
+
+
+class Interpreter:
+    """Executes ticks of `model` with the given monitor objects.
+
+    ``monitors``: monitor name -> `DfaMonitor` | `SubsetMonitor` for every
+    monitor that a monitor statement of the model uses (others are ignored;
+    ``{}`` for a model without monitor statements).
+    """
+
+    def __init__(self, model: m.Model, monitors: Mapping | None = None):
+        self.model = model
+        self.monitor_objs = dict(monitors or {})
+        self.var_names = tuple(model.variables)
+        self.var_types = {n: v.type for n, v in model.variables.items()}
+        self.nodes = model.nodes()
+        ids = [n.id for n in self.nodes]
+        if len(set(ids)) != len(ids):
+            raise InternalError("interpreter: duplicate node ids in the model")
+        self.node_by_id = {n.id: n for n in self.nodes}
+        self.depth = {}
+        self._depths(model.root, 0)
+        self._fn_cache: dict[int, tuple] = {}
+
+        # memory-bearing nodes, in pre-order
+        self.memory_nodes = [n for n in self.nodes if self._has_memory(n)]
+        self._mem_default = {n.id: self._memory_default(n) for n in self.memory_nodes}
+
+        # statements, choices and monitors used
+        all_stmts = []
+        for n in self.nodes:
+            if isinstance(n, m.Action):
+                all_stmts.extend(_stmts(n.body))
+        all_stmts.extend(_stmts(model.environment))
+        self._choice_domains: dict[str, tuple] = {}
+        used_monitors = []
+        for s in all_stmts:
+            if isinstance(s, m.Choose):
+                prev = self._choice_domains.get(s.choice)
+                if prev is not None and prev != tuple(s.values):
+                    raise InternalError(f"interpreter: choice {s.choice!r} declared twice")
+                self._choice_domains[s.choice] = tuple(s.values)
+            if isinstance(s, m.MonitorStmt) and s.monitor not in used_monitors:
+                used_monitors.append(s.monitor)
+            if isinstance(s, m.Return) and any(s is x for x in _stmts(model.environment)):
+                raise InternalError("interpreter: `return` in the environment")
+        for name in used_monitors:
+            if name not in self.monitor_objs:
+                raise BtmError(f"monitor {name!r} is used by the model but was not built",
+                               hint="pass it to Interpreter(model, monitors)")
+            if name not in model.monitors:
+                raise InternalError(f"interpreter: monitor {name!r} has no declaration")
+        self.monitor_names = tuple(used_monitors)
+        self._atoms = {
+            name: tuple((p, self._fn(e)) for p, e in model.monitors[name].atoms.items())
+            for name in used_monitors
+        }
+        self._prereq = self._fn(model.prerequisite) if model.prerequisite is not None else None
+
+    # ------------------------------------------------------------------ structure
+
+    def _depths(self, node, d):
+        self.depth[node.id] = d
+        for c in m.children(node):
+            self._depths(c, d + 1)
+
+    @staticmethod
+    def _has_memory(n) -> bool:
+        return (isinstance(n, (m.Sequence, m.Selector, m.Parallel)) and n.memory) or isinstance(
+            n, (m.Repeat, m.OneShot))
+
+    @staticmethod
+    def _memory_default(n):
+        if isinstance(n, (m.Sequence, m.Selector, m.Repeat)):
+            return 0
+        if isinstance(n, m.Parallel):
+            return (False,) * len(n.children)
+        if isinstance(n, m.OneShot):
+            return "pending"
+        raise InternalError(n)
+
+    def memory_domains(self) -> dict:
+        """node id -> tuple of the values its memory can take."""
+        out = {}
+        for n in self.memory_nodes:
+            if isinstance(n, (m.Sequence, m.Selector)):
+                out[n.id] = tuple(range(len(n.children)))
+            elif isinstance(n, m.Repeat):
+                out[n.id] = tuple(range(max(n.n, 1)))
+            elif isinstance(n, m.Parallel):
+                out[n.id] = tuple(itertools.product((False, True), repeat=len(n.children)))
+            else:
+                out[n.id] = ("pending", SUCCESS, FAILURE)
+        return out
+
+    def _fn(self, e: m.Expr):
+        hit = self._fn_cache.get(id(e))
+        if hit is None or hit[0] is not e:
+            hit = (e, compile_expr(e, self.model.tables))
+            self._fn_cache[id(e)] = hit
+        return hit[1]
+
+    # ------------------------------------------------------------------ states
+
+    def init_domains(self) -> dict:
+        """variable -> tuple of its possible initial values."""
+        out = {}
+        for name, v in self.model.variables.items():
+            if v.init is not None:
+                out[name] = (v.init,)
+            elif v.init_choices:
+                out[name] = tuple(v.init_choices)
+            else:
+                out[name] = tuple(v.type.values())
+        return out
+
+    def _default_memory(self):
+        return tuple((n.id, self._mem_default[n.id]) for n in self.memory_nodes)
+
+    def _initial_monitors(self):
+        return tuple((name, self.monitor_objs[name].initial) for name in self.monitor_names)
+
+    def initial_states(self) -> Iterator[State]:
+        """Every initial state (the product of the variables' initial values)."""
+        doms = self.init_domains()
+        mem, mon = self._default_memory(), self._initial_monitors()
+        for combo in itertools.product(*(doms[n] for n in self.var_names)):
+            yield State(tuple(zip(self.var_names, combo)), mem, mon)
+
+    def random_initial_state(self, rng: _random.Random) -> State:
+        doms = self.init_domains()
+        vals = tuple((n, rng.choice(doms[n])) for n in self.var_names)
+        return State(vals, self._default_memory(), self._initial_monitors())
+
+    def make_state(self, values: Mapping, memory: Mapping | None = None,
+                   monitors: Mapping | None = None) -> State:
+        """A State from plain dicts; memory and monitor states default to initial.
+
+        Raises KeyError if a variable is missing, ValueError on unknown keys."""
+        extra = set(values) - set(self.var_names)
+        if extra:
+            raise ValueError(f"unknown variables: {sorted(extra)}")
+        memory = dict(memory or {})
+        monitors = dict(monitors or {})
+        if set(memory) - set(self._mem_default):
+            raise ValueError(f"unknown memory nodes: {sorted(set(memory) - set(self._mem_default))}")
+        if set(monitors) - set(self.monitor_names):
+            raise ValueError(f"unknown monitors: {sorted(set(monitors) - set(self.monitor_names))}")
+        return State(
+            tuple((n, values[n]) for n in self.var_names),
+            tuple((n.id, memory.get(n.id, self._mem_default[n.id])) for n in self.memory_nodes),
+            tuple((k, monitors.get(k, self.monitor_objs[k].initial)) for k in self.monitor_names),
+        )
+
+    def choice_domains(self) -> dict:
+        """choice name -> tuple of values, for every `Choose` (tree and environment)."""
+        return dict(self._choice_domains)
+
+    def random_choices(self, rng: _random.Random) -> dict:
+        return {k: rng.choice(v) for k, v in self._choice_domains.items()}
+
+    # ------------------------------------------------------------------ specs
+
+    def holds(self, expr: m.Expr, state: State, tick_result: TickResult | None = None) -> bool:
+        """Truth of a spec atom: variables read the pre-tick `state`,
+        `NodeStatus` reads ``tick_result.statuses`` ('active' = ticked)."""
+        sts = tick_result.statuses if tick_result is not None else None
+        return bool(self._fn(expr)(state._d, sts))
+
+    def evaluate(self, expr: m.Expr, state: State, tick_result: TickResult | None = None):
+        sts = tick_result.statuses if tick_result is not None else None
+        return self._fn(expr)(state._d, sts)
+
+    # ------------------------------------------------------------------ ticks
+
+    def tick(self, state: State, choices: Mapping) -> TickResult:
+        """One tick from `state`. ``choices`` maps choice names to values; only
+        those read are needed (`MissingChoice` otherwise), extra ones are ignored."""
+        try:
+            return self._tick(state, _Strict(choices))
+        except _NeedChoice as exc:
+            raise MissingChoice(exc.name) from None
+
+    def successors(self, state: State) -> Iterator[tuple[dict, TickResult]]:
+        """Every distinct tick from `state`: pairs (choices read, result).
+
+        Choices that a tick does not read are left out, so each pair stands
+        for every full choice assignment that extends it (the pairs partition
+        the product of `choice_domains()`)."""
+        stack = [{}]
+        while stack:
+            partial = stack.pop()
+            try:
+                r = self._tick(state, _Strict(partial))
+            except _NeedChoice as need:
+                if need.name in partial:  # pragma: no cover - defensive
+                    raise InternalError("interpreter: choice enumeration loops")
+                for v in reversed(self._choice_domains[need.name]):
+                    stack.append({**partial, need.name: v})
+                continue
+            yield dict(partial), r
+
+    def _tick(self, state: State, choices) -> TickResult:
+        statuses = {n.id: None for n in self.nodes}
+        t = _Tick(state, choices, statuses)
+        mem = dict(state.memory)
+        ticked = True
+        if self._prereq is not None and not self._prereq(t.values, None):
+            ticked = False
+            t.events.append(Skipped())
+        else:
+            self._node(self.model.root, t, mem)
+        t.status = None
+        self._body(self.model.environment, None, t)
+
+        new_mem = []
+        for n in self.memory_nodes:
+            if n.id in t.new_mem:
+                new_mem.append((n.id, t.new_mem[n.id]))
+            elif isinstance(n, m.OneShot):
+                new_mem.append((n.id, mem[n.id]))
+            else:
+                new_mem.append((n.id, self._mem_default[n.id]))
+        nxt = State(
+            tuple((k, t.values[k]) for k in self.var_names),
+            tuple(new_mem),
+            tuple((k, t.mon[k]) for k in self.monitor_names),
+        )
+        return TickResult(
+            statuses=statuses,
+            events=tuple(t.events),
+            next_state=nxt,
+            stages={k: tuple(v) for k, v in t.stages.items()},
+            choices=dict(t.used),
+            ticked=ticked,
+        )
+
+    # ------------------------------------------------------------------ nodes
+
+    def _node(self, node: m.Node, t: _Tick, mem: dict) -> str:
+        d = self.depth[node.id]
+        t.events.append(NodeEnter(node.id, d))
+        s = self._status(node, t, mem)
+        t.statuses[node.id] = s
+        t.events.append(NodeExit(node.id, s, d))
+        return s
+
+    def _status(self, node: m.Node, t: _Tick, mem: dict) -> str:
+        if isinstance(node, m.Check):
+            return SUCCESS if self._fn(node.cond)(t.values, None) else FAILURE
+
+        if isinstance(node, m.Action):
+            t.status = None
+            self._body(node.body, node.id, t)
+            s = t.status or SUCCESS
+            t.status = None
+            return s
+
+        if isinstance(node, (m.Sequence, m.Selector)):
+            stop_on = FAILURE if isinstance(node, m.Sequence) else SUCCESS
+            done = SUCCESS if isinstance(node, m.Sequence) else FAILURE
+            start = mem[node.id] if node.memory else 0
+            for i in range(start, len(node.children)):
+                s = self._node(node.children[i], t, mem)
+                if s == RUNNING:
+                    if node.memory:
+                        t.new_mem[node.id] = i
+                    return RUNNING
+                if s == stop_on:
+                    return s
+            return done
+
+        if isinstance(node, m.Parallel):
+            n = len(node.children)
+            already = mem[node.id] if node.memory else (False,) * n
+            sts = []
+            for i, c in enumerate(node.children):
+                sts.append(SUCCESS if already[i] else self._node(c, t, mem))
+            if node.policy == "success_on_all":
+                res = FAILURE if FAILURE in sts else RUNNING if RUNNING in sts else SUCCESS
+            elif node.policy == "success_on_one":
+                res = SUCCESS if SUCCESS in sts else RUNNING if RUNNING in sts else FAILURE
+            else:
+                raise InternalError(f"interpreter: unknown parallel policy {node.policy!r}")
+            if res == RUNNING and node.memory:
+                t.new_mem[node.id] = tuple(a or s == SUCCESS for a, s in zip(already, sts))
+            return res
+
+        if isinstance(node, m.Inverter):
+            s = self._node(node.child, t, mem)
+            return {SUCCESS: FAILURE, FAILURE: SUCCESS}.get(s, s)
+
+        if isinstance(node, m.Force):
+            s = self._node(node.child, t, mem)
+            return node.target if s == node.source else s
+
+        if isinstance(node, m.Repeat):
+            s = self._node(node.child, t, mem)
+            if s == SUCCESS:
+                count = mem[node.id] + 1
+                if count >= node.n:
+                    return SUCCESS
+                t.new_mem[node.id] = count
+                return RUNNING
+            if s == RUNNING:
+                t.new_mem[node.id] = mem[node.id]
+                return RUNNING
+            return FAILURE
+
+        if isinstance(node, m.OneShot):
+            if mem[node.id] != "pending":
+                return mem[node.id]
+            s = self._node(node.child, t, mem)
+            if s != RUNNING:
+                t.new_mem[node.id] = s
+            return s
+
+        raise InternalError(f"interpreter: unknown node type {type(node).__name__}")
+
+    # ------------------------------------------------------------------ statements
+
+    def _write(self, t: _Tick, var: str, new, node, stmt):
+        typ = self.var_types.get(var)
+        if typ is None:
+            raise InternalError(f"interpreter: write to unknown variable {var!r}")
+        if not in_domain(typ, new):
+            raise EvalError(f"{stmt.id}: value {new!r} out of the domain {typ} of {var}",
+                            getattr(stmt, "loc", None))
+        old = t.values[var]
+        t.values[var] = new
+        t.stages[var].append(new)
+        t.events.append(Write(var, old, new, node, stmt.id))
+
+    def _body(self, body, node: str | None, t: _Tick):
+        for s in body:
+            if isinstance(s, m.Assign):
+                self._write(t, s.var, self._fn(s.expr)(t.values, None), node, s)
+            elif isinstance(s, m.Choose):
+                v = t.choices[s.choice]
+                if v not in s.values:
+                    raise BtmError(f"choice {s.choice!r}: {v!r} is not one of {list(s.values)}")
+                t.used[s.choice] = v
+                t.events.append(Choice(s.choice, v, node, s.id))
+                self._write(t, s.var, v, node, s)
+            elif isinstance(s, m.If):
+                branch = s.then if self._fn(s.cond)(t.values, None) else s.other
+                self._body(branch, node, t)
+            elif isinstance(s, m.MonitorStmt):
+                self._monitor(s, node, t)
+            elif isinstance(s, m.Return):
+                if t.status is None:
+                    st = self._fn(s.status)(t.values, None)
+                    if st not in (SUCCESS, FAILURE, RUNNING):
+                        raise InternalError(f"interpreter: {s.id} returns {st!r}")
+                    t.status = st
+                    t.events.append(Returned(node, s.id, st))
+            else:
+                raise InternalError(f"interpreter: unknown statement {type(s).__name__}")
+
+    def _monitor(self, s: m.MonitorStmt, node, t: _Tick):
+        mon = self.monitor_objs[s.monitor]
+        valuation = {p: bool(fn(t.values, None)) for p, fn in self._atoms[s.monitor]}
+        before = t.mon[s.monitor]
+        after = mon.step(before, valuation)
+        verdict = mon.verdict(after)
+        if s.mode == "test":
+            kept = before
+        elif s.mode == "commit":
+            kept = after
+            if s.reset == "reset" and verdict in ("safe", "unsafe"):
+                kept = mon.initial
+            elif s.reset == "reset_on_failure" and verdict == "unsafe":
+                kept = mon.initial
+            elif s.reset not in ("reset", "reset_on_failure", "no_reset"):
+                raise InternalError(f"interpreter: unknown reset policy {s.reset!r}")
+        else:
+            raise InternalError(f"interpreter: unknown monitor mode {s.mode!r}")
+        t.mon[s.monitor] = kept
+        t.events.append(MonitorStep(s.monitor, s.mode, before, after, verdict, node, s.id,
+                                    kept, tuple(sorted(valuation.items()))))
+        self._write(t, s.var, verdict, node, s)
+
+
+def replay(interp: Interpreter, initial_state: State, choices_per_tick) -> list[TickResult]:
+    """Tick from `initial_state` once per entry of `choices_per_tick` (each a
+    dict choice -> value); returns the tick results in order."""
+    out = []
+    state = initial_state
+    for choices in choices_per_tick:
+        r = interp.tick(state, choices)
+        out.append(r)
+        state = r.next_state
+    return out

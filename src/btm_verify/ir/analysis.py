@@ -1,0 +1,234 @@
+"""Static analyses over the checked Model used by the lowering.
+
+* `possible_statuses`: for every node, a sound over-approximation of the
+  statuses it can return when ticked (used to fold constant statuses and
+  activity conditions, and to drop memory that can never be kept).
+* `state_variables`: the dataflow-liveness pass. A model variable must be
+  state iff its pre-tick value can be observed: it may be read before being
+  written in some tick (including the implicit read of the final stage when
+  a path does not write it, e.g. a false prerequisite), or a spec reads it.
+  Everything else is a definition of the tick (its pre-tick value in trace
+  state i is the final stage of state i-1).
+"""
+from __future__ import annotations
+
+from ..dsl import model as M
+
+S, F, R = "success", "failure", "running"
+ALL = frozenset((S, F, R))
+
+
+def expr_vars(e, out: set | None = None) -> set:
+    """Model variables an Expr reads."""
+    if out is None:
+        out = set()
+    if isinstance(e, M.Var):
+        out.add(e.name)
+    elif isinstance(e, M.Unary):
+        expr_vars(e.arg, out)
+    elif isinstance(e, M.Binary):
+        expr_vars(e.left, out)
+        expr_vars(e.right, out)
+    elif isinstance(e, M.Ite):
+        expr_vars(e.cond, out)
+        expr_vars(e.then, out)
+        expr_vars(e.other, out)
+    elif isinstance(e, (M.InSet,)):
+        for x in e.elems:
+            expr_vars(x, out)
+    elif isinstance(e, M.TableCall):
+        for x in e.args:
+            expr_vars(x, out)
+    return out
+
+
+def formula_vars(f, out: set) -> set:
+    from ..ltl.formula import atoms
+
+    for a in atoms(f):
+        if isinstance(a.payload, M.Expr):
+            expr_vars(a.payload, out)
+    return out
+
+
+def _lit_statuses(e) -> frozenset:
+    if isinstance(e, M.Lit):
+        return frozenset([e.value])
+    if isinstance(e, M.Ite):
+        return _lit_statuses(e.then) | _lit_statuses(e.other)
+    return ALL
+
+
+def _body_statuses(stmts) -> tuple[frozenset, bool]:
+    """(statuses of a first Return that may run, whether one always runs)."""
+    out: frozenset = frozenset()
+    for s in stmts:
+        if isinstance(s, M.Return):
+            return out | _lit_statuses(s.status), True
+        if isinstance(s, M.If):
+            a, da = _body_statuses(s.then)
+            b, db = _body_statuses(s.other)
+            out |= a | b
+            if da and db:
+                return out, True
+    return out, False
+
+
+def possible_statuses(root) -> dict:
+    poss: dict = {}
+
+    def go(n) -> frozenset:
+        if isinstance(n, M.Check):
+            c = n.cond
+            p = frozenset([S if c.value else F]) if isinstance(c, M.Lit) else frozenset((S, F))
+        elif isinstance(n, M.Action):
+            rs, always = _body_statuses(n.body)
+            p = rs if always else rs | {S}
+        elif isinstance(n, (M.Sequence, M.Selector)):
+            cont = S if isinstance(n, M.Sequence) else F
+            ps = [go(c) for c in n.children]
+            if n.memory and any(R in x for x in ps):
+                p = frozenset().union(*ps)
+            else:
+                p = set()
+                reach = True
+                for x in ps:
+                    if not reach:
+                        break
+                    p |= x - {cont}
+                    reach = cont in x
+                if reach:
+                    p.add(cont)
+                p = frozenset(p)
+        elif isinstance(n, M.Parallel):
+            ps = [go(c) for c in n.children]
+            if n.memory:
+                ps = [x | {S} if R in x else x for x in ps]  # done children count as success
+            p = set()
+            if n.policy == "success_on_all":
+                if any(F in x for x in ps):
+                    p.add(F)
+                if any(R in x for x in ps):
+                    p.add(R)
+                if all(S in x for x in ps):
+                    p.add(S)
+            else:
+                if any(S in x for x in ps):
+                    p.add(S)
+                if any(R in x for x in ps):
+                    p.add(R)
+                if all(F in x for x in ps):
+                    p.add(F)
+            p = frozenset(p)
+        elif isinstance(n, M.Inverter):
+            c = go(n.child)
+            p = frozenset({S: F, F: S, R: R}[x] for x in c)
+        elif isinstance(n, M.Force):
+            c = go(n.child)
+            p = frozenset(n.target if x == n.source else x for x in c)
+        elif isinstance(n, M.Repeat):
+            c = go(n.child)
+            p = set(c)
+            if S in c and n.n > 1:
+                p.add(R)
+            p = frozenset(p)
+        elif isinstance(n, M.OneShot):
+            p = go(n.child)
+        else:
+            raise TypeError(n)
+        poss[n.id] = p
+        return p
+
+    go(root)
+    return poss
+
+
+def has_memory(n, poss) -> bool:
+    """Does this node need a memory state variable at all?"""
+    if isinstance(n, (M.Sequence, M.Selector, M.Parallel)):
+        return n.memory and any(R in poss[c.id] for c in n.children)
+    if isinstance(n, M.Repeat):
+        return n.n > 1 and S in poss[n.child.id]
+    if isinstance(n, M.OneShot):
+        return True
+    return False
+
+
+def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
+    """(variables whose pre-tick value is observable, variables written somewhere)."""
+    live: set = set()
+    written: set = set()
+
+    def check(e, must):
+        if e is not None:
+            for v in expr_vars(e):
+                if v not in must:
+                    live.add(v)
+
+    def stmts(body, must: frozenset) -> frozenset:
+        for s in body:
+            if isinstance(s, M.Assign):
+                check(s.expr, must)
+                must = must | {s.var}
+                written.add(s.var)
+            elif isinstance(s, M.Choose):
+                must = must | {s.var}
+                written.add(s.var)
+            elif isinstance(s, M.If):
+                check(s.cond, must)
+                must = stmts(s.then, must) & stmts(s.other, must)
+            elif isinstance(s, M.MonitorStmt):
+                decl = model.monitors.get(s.monitor)
+                if decl is not None:
+                    for a in decl.atoms.values():
+                        check(a, must)
+                must = must | {s.var}
+                written.add(s.var)
+            elif isinstance(s, M.Return):
+                check(s.status, must)
+        return must
+
+    def node(n, must: frozenset) -> frozenset:
+        if isinstance(n, M.Check):
+            check(n.cond, must)
+            return must
+        if isinstance(n, M.Action):
+            return stmts(n.body, must)
+        if isinstance(n, (M.Sequence, M.Selector, M.Parallel)):
+            if has_memory(n, poss):
+                for c in n.children:
+                    node(c, must)
+                return must
+            cont = {M.Sequence: S, M.Selector: F}.get(type(n))
+            m, result, definite = must, must, True
+            for c in n.children:
+                m = node(c, m)
+                if definite:
+                    result = m
+                if cont is not None:
+                    definite = definite and poss[c.id] == frozenset([cont])
+            return result
+        if isinstance(n, (M.Inverter, M.Force, M.Repeat)):
+            return node(n.child, must)
+        if isinstance(n, M.OneShot):
+            node(n.child, must)
+            return must
+        raise TypeError(n)
+
+    prereq = model.prerequisite
+    if isinstance(prereq, M.Lit) and prereq.value is True:
+        prereq = None
+    check(prereq, frozenset())
+    m = node(model.root, frozenset())
+    if prereq is not None:
+        m = frozenset()  # the path where the tree is not ticked writes nothing
+    m = stmts(model.environment, m)
+    for v in model.variables:
+        if v not in m:
+            live.add(v)
+    for spec in model.specs.values():
+        if spec.expr is not None:
+            live |= expr_vars(spec.expr)
+        if spec.formula is not None:
+            formula_vars(spec.formula, live)
+    return live, written

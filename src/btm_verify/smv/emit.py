@@ -1,0 +1,188 @@
+"""IR → .smv text through the jinja2 templates in btm_verify/smv_templates.
+
+Only knows ir/ts.py (never the tree). The output is accepted by NuSMV 2.5.4
+and nuXmv: no max()/min()/abs() builtins (ite instead), boolean case
+conditions with a final `TRUE` arm, no next() in INVAR, fully parenthesised
+binary operators with spaces (``-`` is legal inside identifiers), no range
+constants inside `in` (NuSMV 2.5.4 cannot print traces of them), and
+C semantics for div/mod made explicit whenever an operand can be negative
+(so the engine's own convention for negative operands never matters).
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import jinja2
+
+from ..errors import InternalError
+from ..ir.names import KEYWORDS
+from ..ir.ts import (
+    BoolT, Case, Const, EnumT, Expr, IntT, Ite, Member, Op, Ref, Temporal, TransitionSystem, infer,
+)
+
+_BINOPS = {
+    "and": "&", "or": "|", "implies": "->", "iff": "<->", "eq": "=", "ne": "!=", "lt": "<", "le": "<=",
+    "gt": ">", "ge": ">=", "add": "+", "sub": "-", "mul": "*",
+}
+
+
+@lru_cache(maxsize=1)
+def _env() -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.PackageLoader("btm_verify", "smv_templates"),
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+        undefined=jinja2.StrictUndefined,
+        autoescape=False,
+    )
+
+
+def type_str(t) -> str:
+    if isinstance(t, BoolT):
+        return "boolean"
+    if isinstance(t, IntT):
+        if t.sparse is not None:
+            return "{" + ", ".join(str(v) for v in t.sparse) + "}"
+        return f"{t.lo}..{t.hi}"
+    if isinstance(t, EnumT):
+        return "{" + ", ".join(str(m) for m in t.members) + "}"
+    raise InternalError(f"no SMV type for {t!r}")
+
+
+def const_str(v) -> str:
+    if isinstance(v, bool):
+        return "TRUE" if v else "FALSE"
+    return str(v)
+
+
+class Printer:
+    """Expression printer; `types` gives symbol types for div/mod sign analysis."""
+
+    def __init__(self, types: dict):
+        self.types = types
+
+    def __call__(self, e: Expr, top: bool = False) -> str:
+        return self.p(e, top)
+
+    def p(self, e, top=False) -> str:
+        if isinstance(e, Const):
+            return const_str(e.value)
+        if isinstance(e, Ref):
+            return e.name
+        if isinstance(e, Op):
+            if e.op == "not":
+                return "!" + self.p(e.args[0])
+            if e.op == "neg":
+                return "(- " + self.p(e.args[0]) + ")"
+            if e.op in ("div", "mod"):
+                return self.divmod(e)
+            sym = _BINOPS[e.op]
+            return "(" + f" {sym} ".join(self.p(a) for a in e.args) + ")"
+        if isinstance(e, Ite):
+            return f"({self.p(e.cond)} ? {self.p(e.then)} : {self.p(e.other)})"
+        if isinstance(e, Case):
+            arms = [f"{self.p(c)} : {self.p(v)};" for c, v in e.arms] + [f"TRUE : {self.p(e.default)};"]
+            if top:
+                return "case\n      " + "\n      ".join(arms) + "\n    esac"
+            return "case " + " ".join(arms) + " esac"
+        if isinstance(e, Member):
+            return f"({self.p(e.arg)} in {{{', '.join(const_str(v) for v in e.values)}}})"
+        if isinstance(e, Temporal):
+            op, args = e.op, e.args
+            if op in ("X", "G", "F", "AX", "AG", "AF", "EX", "EG", "EF"):
+                return f"{op} {self.p(args[0])}" if top else f"({op} {self.p(args[0])})"
+            if op in ("U", "V"):
+                return f"({self.p(args[0])} {op} {self.p(args[1])})"
+            if op in ("AU", "EU"):
+                return f"{op[0]} [ {self.p(args[0])} U {self.p(args[1])} ]"
+        raise InternalError(f"cannot print {e!r}")
+
+    def divmod(self, e: Op) -> str:
+        a, b = e.args
+        ta, tb = infer(a, self.types), infer(b, self.types)
+        pa, pb = self.p(a), self.p(b)
+        if ta.lo >= 0 and tb.lo > 0:  # no sign question: every engine agrees
+            return f"({pa} {'/' if e.op == 'div' else 'mod'} {pb})"
+        abs_a = pa if ta.lo >= 0 else f"({pa} < 0 ? (- {pa}) : {pa})"
+        abs_b = pb if tb.lo > 0 else (f"(- {pb})" if tb.hi < 0 else f"({pb} < 0 ? (- {pb}) : {pb})")
+        if e.op == "mod":  # remainder takes the dividend's sign
+            r = f"({abs_a} mod {abs_b})"
+            return r if ta.lo >= 0 else f"({pa} < 0 ? (- {r}) : {r})"
+        q = f"({abs_a} / {abs_b})"  # quotient truncates toward zero
+        neg_a = ta.lo < 0
+        neg_b = tb.lo <= 0
+        if neg_a and neg_b:
+            if tb.hi < 0:
+                return f"({pa} < 0 ? {q} : (- {q}))"
+            return f"(({pa} < 0) = ({pb} < 0) ? {q} : (- {q}))"
+        if neg_a:
+            return f"({pa} < 0 ? (- {q}) : {q})"
+        return f"(- {q})"  # b < 0 <= a
+
+
+def _check_name(n: str):
+    base = n.split(".")
+    for part in base:
+        if part in KEYWORDS or part.startswith("__") or not part or "-" in part:
+            raise InternalError(f"illegal SMV name {n!r}")
+
+
+def render(ts: TransitionSystem) -> str:
+    types = ts.types()
+    pr = Printer(types)
+    env = _env()
+
+    modules = []
+    for m in ts.modules:
+        for x in list(m.params) + [v.name for v in m.vars] + [d.name for d in m.defines]:
+            _check_name(x)
+        mctx = {
+            "name": m.name,
+            "params": m.params,
+            "comment": m.comment,
+            "vars": [
+                {"name": v.name, "type": type_str(v.type), "init": _init_str(v.init), "next": pr(v.next)}
+                for v in m.vars
+            ],
+            "defines": [{"name": d.name, "expr": pr(d.expr, top=True)} for d in m.defines],
+        }
+        modules.append(env.get_template(m.template).render(m=mctx).rstrip())
+
+    for group in (ts.state_vars, ts.choices, ts.aux_vars, ts.defines):
+        for d in group:
+            _check_name(d.name)
+    assigns = []
+    for v in ts.state_vars:
+        if v.init is not None:
+            assigns.append(f"init({v.name}) := {_init_str(v.init)};")
+        if v.next is not None:
+            assigns.append(f"next({v.name}) := {pr(v.next, top=True)};")
+    invars = [f"{a.name} = {pr(a.expr)}" for a in ts.aux_vars]
+    invars += [pr(e) for e in ts.invars]
+    kw = {"invariant": "INVARSPEC", "ltl": "LTLSPEC", "ctl": "SPEC"}
+    specs = [{"keyword": kw[p.kind], "name": p.name, "expr": pr(p.expr, top=True), "comment": p.comment}
+             for p in ts.specs]
+    return env.get_template("main.smv.j2").render(
+        title=f"model {ts.name}",
+        modules=modules,
+        constants=ts.constants,
+        state_vars=[{"name": v.name, "type": type_str(v.type), "comment": v.comment} for v in ts.state_vars],
+        choices=[{"name": v.name, "type": type_str(v.type), "comment": v.comment} for v in ts.choices],
+        aux_vars=[{"name": v.name, "type": type_str(v.type), "comment": v.comment} for v in ts.aux_vars],
+        instances=[
+            {"name": i.name, "call": i.module + (f"({', '.join(pr(a) for a in i.args)})" if i.args else ""),
+             "comment": i.comment}
+            for i in ts.instances
+        ],
+        defines=[{"name": d.name, "expr": pr(d.expr, top=True), "comment": d.comment} for d in ts.defines],
+        assigns=assigns,
+        invars=invars,
+        specs=specs,
+    )
+
+
+def _init_str(init) -> str:
+    if len(init) == 1:
+        return const_str(init[0])
+    return "{" + ", ".join(const_str(v) for v in init) + "}"

@@ -1,0 +1,175 @@
+"""Engine trace → BT tick trace, through the IR's provenance map.
+
+Every symbol in an engine trace state is looked up in `ts.provenance` (see
+ir/provenance.py); the tree structure comes from the checked Model. State i of
+the engine trace holds the values before tick i, the choices of tick i and
+tick i's definitions (statuses, stages, monitor steps). So:
+
+* a lasso of n states (the last equal to the loop-start state) is n-1 ticks;
+* a finite path of n states is n-1 ticks and the final (violating) state, or
+  n ticks when the spec reads node statuses (it is violated *during* the
+  last tick; `final_state` is then empty).
+"""
+from __future__ import annotations
+
+from dataclasses import fields
+
+from ..dsl.model import Action, Expr, If, MonitorStmt, NodeStatus, Spec, children, walk
+from ..ltl.formula import atoms
+from .ticktrace import MonitorUse, NodeRun, Tick, TickTrace, Write
+
+
+def _subexprs(e: Expr):
+    yield e
+    for f in fields(e):
+        v = getattr(e, f.name)
+        for x in v if isinstance(v, tuple) else (v,):
+            if isinstance(x, Expr):
+                yield from _subexprs(x)
+
+
+def _reads_statuses(spec: Spec) -> bool:
+    exprs = [spec.expr] if spec.expr is not None else [a.payload for a in atoms(spec.formula)]
+    return any(isinstance(x, NodeStatus) for e in exprs for x in _subexprs(e))
+
+
+class _State:
+    """One engine trace state, split by provenance kind."""
+
+    def __init__(self, raw: dict, prov: dict):
+        self.values, self.choices, self.active, self.status = {}, {}, {}, {}
+        self.stages: dict[str, list] = {}  # var -> [(stage, stmt, node, value)]
+        self.steps: dict[str, dict] = {}  # stmt -> {'verdict', 'succ', 'after', 'ran', ...}
+        self.monitor_pre: dict[str, object] = {}
+        for sym, raw_value in raw.items():
+            p = prov.get(sym)
+            if p is None:
+                continue
+            v = p.decode(raw_value)
+            if p.kind == "var":
+                self.values[p.var] = v
+            elif p.kind == "choice":
+                self.choices[p.detail] = v
+            elif p.kind == "active":
+                self.active[p.node] = bool(v)
+            elif p.kind == "status":
+                self.status[p.node] = v
+            elif p.kind == "stage" and p.stage is not None:
+                self.stages.setdefault(p.var, []).append((p.stage, p.stmt, p.node, v))
+            elif p.kind == "verdict" and p.stmt is not None:
+                self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})["verdict"] = v
+            elif p.kind == "monitor_state":
+                key = (p.detail or "").split(" ", 1)
+                if p.stmt is None:
+                    self._put(self.monitor_pre, p.monitor, key, v)
+                else:
+                    step = self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})
+                    self._put(step, key[0], key, v)
+            elif p.kind == "aux" and p.detail == "ran" and p.stmt is not None:
+                self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})["ran"] = bool(v)
+
+    @staticmethod
+    def _put(target: dict, slot: str, key: list, v):
+        """dfa monitors have one int state ('q'); subset monitors one bool per Büchi state."""
+        if len(key) == 1 and key[0] in ("q", "succ", "after"):
+            target[slot] = v
+        else:
+            target.setdefault(slot, set())
+            if v:
+                target[slot].add(key[-1])
+
+
+def _nodes(model, st: _State) -> list[NodeRun]:
+    out = []
+
+    def visit(node, depth):
+        if not st.active.get(node.id, False):
+            return
+        out.append(NodeRun(node.id, node.name, node.kind, depth, st.status.get(node.id)))
+        for c in children(node):
+            visit(c, depth + 1)
+
+    visit(model.root, 0)
+    return out
+
+
+def _writes(st: _State) -> list[Write]:
+    out = []
+    for var, stages in st.stages.items():
+        prev = st.values.get(var)
+        for _, stmt, node, value in sorted(stages, key=lambda s: s[0]):
+            if value != prev:
+                out.append(Write(var, prev, value, node or "environment", stmt))
+            prev = value
+    return out
+
+
+def _monitor_uses(model, st: _State, ran_nodes: set) -> list[MonitorUse]:
+    out, current = [], dict(st.monitor_pre)
+
+    def body(stmts, node):
+        for s in stmts:
+            if isinstance(s, If):
+                body(s.then, node)
+                body(s.other, node)
+            elif isinstance(s, MonitorStmt) and s.id in st.steps:
+                step = st.steps[s.id]
+                ran = step.get("ran", node in ran_nodes)
+                if not ran:
+                    continue
+                before = current.get(s.monitor)
+                after = step.get("after", before) if s.mode == "commit" else before
+                out.append(MonitorUse(s.monitor, s.mode, node or "environment", s.id,
+                                      _plain(before), _plain(after), step.get("verdict")))
+                current[s.monitor] = after
+
+    for n in walk(model.root):
+        if isinstance(n, Action):
+            body(n.body, n.id)
+    body(model.environment, None)
+    return out
+
+
+def _plain(v):
+    return sorted(v) if isinstance(v, (set, frozenset)) else v
+
+
+def _fill_derived(model, ts, raw_states, states) -> list[str]:
+    """Variables that are not state in the model checker (always written before
+    read): their value before tick i is their final stage in tick i-1."""
+    derived = [v for v, info in ts.variables.items() if info.kind == "derived"]
+    for name in derived:
+        info = ts.variables[name]
+        value = info.initial if info.initial is not None else model.variables[name].type.values()[0]
+        prov = ts.provenance.get(info.final)
+        for raw, st in zip(raw_states, states):
+            st.values[name] = value
+            if info.final in raw:
+                value = prov.decode(raw[info.final]) if prov else raw[info.final]
+    order = list(model.variables)
+    for st in states:
+        st.values = {v: st.values[v] for v in order if v in st.values}
+    return derived
+
+
+def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
+    """The tick trace of a counterexample (`result`: an engine PropertyResult)."""
+    states = [_State(raw, ts.provenance) for raw in result.trace.states]
+    derived = _fill_derived(model, ts, result.trace.states, states)
+    loop = result.trace.loop_start
+    spec = model.specs[result.name]
+    n = len(states)
+    if loop is not None or not _reads_statuses(spec):
+        n_ticks, final, final_choices = n - 1, states[-1].values, states[-1].choices
+    else:
+        n_ticks, final, final_choices = n, {}, {}
+    ticks = []
+    for i in range(n_ticks):
+        st = states[i]
+        nodes = _nodes(model, st)
+        ticks.append(Tick(i, st.values, st.choices, ticked=st.active.get(model.root.id, True),
+                          nodes=nodes, writes=_writes(st),
+                          monitors=_monitor_uses(model, st, {r.id for r in nodes})))
+    return TickTrace(model.name, model.file, spec.name, spec.kind, result.verdict, ticks, final,
+                     final_choices=final_choices, loop_start=loop, without_monitors=list(without_monitors),
+                     derived=derived)
