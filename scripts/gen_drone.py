@@ -545,10 +545,14 @@ def _smv_set(boxes, names) -> str:
 
 
 def reference_smv(grid: Grid, policy: np.ndarray | None = None, collision: bool = True,
-                  loop: bool = True, policy_as: str = "invar", encoding: str = "detour") -> str:
+                  loop: bool = True, policy_as: str = "define", encoding: str = "detour",
+                  choice_as: str = "ivar", liveness_as: str = "ltl") -> str:
     """A hand-written NuSMV model of the same system: state = position, goal and
-    the loop monitor's last move; the new goal is an input choice; the policy
-    is one variable constrained by INVAR (policy_as='invar') or a DEFINE.
+    the loop monitor's last move; the new goal is an input variable
+    (choice_as='ivar') or a free state variable ('var'); the policy is a DEFINE
+    (policy_as='define') or one variable constrained by INVAR ('invar', only
+    with choice_as='var': NuSMV forbids inputs in INVAR); liveness is checked
+    as LTL `G F p` or as the equivalent CTL `AG AF p` (liveness_as='ctl').
     One step = one tick; the specs mean the same as the .bt model's."""
     policy = shortest_path_policy(grid) if policy is None else policy
     sets = policy_sets(grid, policy) if encoding == "detour" else full_policy_sets(grid, policy)
@@ -569,10 +573,13 @@ def reference_smv(grid: Grid, policy: np.ndarray | None = None, collision: bool 
     L = []
     w = L.append
     w("MODULE main")
+    if policy_as == "invar" and choice_as == "ivar":
+        raise ValueError("NuSMV forbids input variables in INVAR")
     w("VAR")
     w(f"  x : 0..{hi};  y : 0..{hi};  goal_x : 0..{hi};  goal_y : 0..{hi};")
+    w("  last : {none, stay, left, right, down, up};")
+    w("IVAR" if choice_as == "ivar" else "VAR")
     w(f"  ng_x : 0..{hi};  ng_y : 0..{hi};")
-    w("  last : {none, left, right, down, up};")
     if policy_as == "invar":
         w("  act : {stay, left, right, down, up};")
     w("DEFINE")
@@ -605,7 +612,10 @@ def reference_smv(grid: Grid, policy: np.ndarray | None = None, collision: bool 
     else:
         w("  next(last) := none;")
     w(f"INVARSPEC NAME safety := !({obs_xy})")
-    w(f"LTLSPEC NAME liveness := G F (at_goal | ({obs_goal}))")
+    if liveness_as == "ltl":
+        w(f"LTLSPEC NAME liveness := G F (at_goal | ({obs_goal}))")
+    else:
+        w(f"CTLSPEC NAME liveness := AG AF (at_goal | ({obs_goal}))")
     return "\n".join(L) + "\n"
 
 

@@ -65,6 +65,7 @@ def spec_for(verdicts) -> str:
 @pytest.mark.parametrize("encoding", ["dfa", "subset"])
 def test_smv_monitor_module_matches_generated_monitors(encoding, nusmv, tmp_path):
     r = random.Random(encoding)
+    seen = set()
     for k, formula in enumerate(FORMULAS):
         xs = [r.randint(0, 5) for _ in range(N)]
         ys = [r.random() < 0.4 for _ in range(N)]
@@ -86,6 +87,7 @@ def test_smv_monitor_module_matches_generated_monitors(encoding, nusmv, tmp_path
         out = subprocess.run([str(exe)], input=lines, capture_output=True, text=True, check=True).stdout
         c_verdicts = [{"S": "safe", "U": "unsafe", "?": "unknown"}[ln.split()[0]] for ln in out.splitlines()]
         assert c_verdicts == py_verdicts, formula
+        seen |= set(py_verdicts)
         # NuSMV on the lowered model: the right sequence holds, a wrong one is violated
         for name, verdicts, expect in (("ok", py_verdicts, "holds"),
                                        ("bad", _flip(py_verdicts, r), "violated")):
@@ -95,6 +97,7 @@ def test_smv_monitor_module_matches_generated_monitors(encoding, nusmv, tmp_path
             path.write_text(render(ts))
             (res,) = nusmv.check(path, [Property("feed_ok", "invariant")])
             assert res.verdict == expect, (formula, encoding, name, py_verdicts)
+    assert seen == {"safe", "unsafe", "unknown"} or encoding == "subset" and seen >= {"unsafe", "unknown"}
 
 
 def _flip(verdicts, r):

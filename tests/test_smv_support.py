@@ -90,51 +90,35 @@ def status(s, node):
 
 # ------------------------------------------------------------------ engine
 
-def nusmv_path() -> str | None:
-    try:
-        from btm_verify.engines.discovery import find_engine  # written by the engine helper
+def lower_render(model, monitors=None, **opts):
+    from btm_verify.ir.lower import LowerOptions, lower
+    from btm_verify.smv.emit import render
 
-        eng = find_engine()
-        return str(eng.path)
-    except Exception:
-        pass
-    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
-    for cand in (cache / "btm-verify/nusmv-2.5.4/bin/NuSMV", Path("/tmp/nusmv_build/inst/bin/NuSMV")):
-        if cand.exists():
-            return str(cand)
-    return shutil.which("NuSMV")
+    ts = lower(model, monitors or {}, LowerOptions(**opts))
+    return ts, render(ts)
 
 
-_VERDICT = re.compile(r"^-- (?:specification|invariant) (.*?)\s+is (true|false)\s*$")
+def check_all(engine, smv_text: str, properties, timeout=60) -> dict:
+    """Check `properties` [(name, kind)] of the text with the real engine: {name: True/False}."""
+    from btm_verify.engines import Property
 
-
-def run_nusmv(smv_text: str, timeout=60) -> dict:
-    """Check every property of the text; returns {property name: True/False}
-    (names are recovered from `NAME n :=` declarations in order)."""
-    path = nusmv_path()
-    if path is None:
-        pytest.skip("NuSMV not available (btm-verify engine install)")
-    names = re.findall(r"^(INVARSPEC|LTLSPEC|SPEC) NAME (\w+) :=", smv_text, re.M)
     with tempfile.TemporaryDirectory() as d:
-        smv = Path(d) / "m.smv"
-        smv.write_text(smv_text)
-        cmds = ["set on_failure_script_quits 1", "go"]
-        for kw, n in names:
-            cmd = {"INVARSPEC": "check_invar", "LTLSPEC": "check_ltlspec", "SPEC": "check_ctlspec"}[kw]
-            cmds.append(f"{cmd} -P {n}")
-        cmds.append("quit")
-        script = Path(d) / "s.cmd"
-        script.write_text("\n".join(cmds) + "\n")
-        p = subprocess.run([path, "-source", str(script), str(smv)], stdin=subprocess.DEVNULL,
-                           capture_output=True, text=True, timeout=timeout)
-    out = p.stdout + p.stderr
-    verdicts = [m.group(2) == "true" for line in out.splitlines() if (m := _VERDICT.match(line))]
-    if p.returncode != 0 or len(verdicts) != len(names):
-        raise AssertionError(f"NuSMV failed (rc {p.returncode}):\n{out[-3000:]}\n--- model ---\n{smv_text}")
-    return {n: v for (_, n), v in zip(names, verdicts)}
+        path = Path(d) / "m.smv"
+        path.write_text(smv_text)
+        results = engine.check(path, [Property(n, k) for n, k in properties], method="bdd", timeout=timeout)
+    out = {}
+    for r in results:
+        assert r.verdict in ("holds", "violated"), (r, smv_text)
+        out[r.name] = r.verdict == "holds"
+    return out
 
 
-def test_support_runner_sees_false_and_true():
+def verdicts(engine, model, monitors=None, **opts) -> dict:
+    ts, text = lower_render(model, monitors, **opts)
+    return check_all(engine, text, ts.properties)
+
+
+def test_support_engine_sees_false_and_true(nusmv):
     text = "MODULE main\nVAR x : 0..3;\nASSIGN init(x) := 0; next(x) := (x + 1) mod 4;\n" \
            "INVARSPEC NAME a := x < 4;\nINVARSPEC NAME b := x < 3;\n"
-    assert run_nusmv(text) == {"a": True, "b": False}
+    assert check_all(nusmv, text, [("a", "invariant"), ("b", "invariant")]) == {"a": True, "b": False}

@@ -1,4 +1,6 @@
-"""Write design_drone.policy.csv: a shortest-path policy (BFS, 1-cell moves) for design_drone.bt."""
+"""Write design_drone.policy.csv: a shortest-path policy (BFS, 1-cell moves) for design_drone.bt.
+
+A destination on an obstacle is unreachable: the policy stays."""
 from collections import deque
 
 N = 10
@@ -20,7 +22,7 @@ for gx in range(N):
         for x in range(N):
             for y in range(N):
                 best = "stay"
-                if (x, y) in dist and dist[(x, y)] > 0:
+                if (gx, gy) not in OBST and (x, y) in dist and dist[(x, y)] > 0:
                     for name, (dx, dy) in MOVES.items():
                         n = (x + dx, y + dy)
                         if dist.get(n, 10**9) == dist[(x, y)] - 1:

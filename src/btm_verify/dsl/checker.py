@@ -162,6 +162,8 @@ class Checker:
         close = difflib.get_close_matches(name, pool, n=3, cutoff=0.6)
         if close:
             hint = "did you mean " + " or ".join(f"'{c}'" for c in close) + "?"
+        elif what == "monitor" and not pool:
+            hint = f"declare it: monitor {name} = ltl …"
         elif what in ("node", "monitor", "variable", "type", "function") and pool:
             shown = sorted(pool)[:8]
             hint = f"known {what}s: " + ", ".join(shown) + (", …" if len(pool) > 8 else "")
@@ -812,7 +814,7 @@ class Checker:
                     for v in vals:
                         if not _in_domain(v, pt):
                             raise _err(f"key component {i + 1} = {_fmt(v)} is outside the parameter's domain {pt}",
-                                       key_ast.loc)
+                                       key_ast.loc, f"use keys in {pt}")
                 value = self._const_value(val_ast, result, "the table value")
                 for key in itertools.product(*[c[0] for c in cols]):
                     if key in rows:
@@ -1024,7 +1026,8 @@ class Checker:
     def _assignable(self, e, var, loc):
         t = var.type
         if not self._compatible(e.type, t) or (isinstance(t, m.EnumType) and e.type != t):
-            raise _err(f"'{var.name}' is {t} but the value is {_tname(e.type)}", loc)
+            raise _err(f"'{var.name}' is {t} but the value is {_tname(e.type)}", loc,
+                       f"assign {_tname(t)} to '{var.name}'")
         if isinstance(t, m.IntType):
             if isinstance(e, m.Lit):
                 if not _in_domain(e.value, t):
@@ -1160,7 +1163,8 @@ class Checker:
                 if t.kind == "repeat":
                     n = self._const_int(t.arg, "the repeat count")
                     if n < 1:
-                        raise _err(f"repeat count {n} must be at least 1", t.arg.loc)
+                        raise _err(f"repeat count {n} must be at least 1", t.arg.loc,
+                                   "write `repeat N child` with N >= 1")
                     return m.Repeat(nid, t.name, child, n, t.loc)
                 return m.OneShot(nid, t.name, child, t.loc)
             raise _err("expected a tree node", t.loc)

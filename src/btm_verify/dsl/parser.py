@@ -361,7 +361,7 @@ _OPS = {"!": "not", "&&": "and", "||": "or", "->": "implies", "<->": "iff", "[]"
 def _lark() -> Lark:
     grammar = (Path(__file__).parent / "bt.lark").read_text()
     return Lark(grammar, parser="lalr", lexer="contextual", start=["start", "formula_only"],
-                propagate_positions=True, maybe_placeholders=False)
+                propagate_positions=True, maybe_placeholders=False, cache=True)
 
 
 def _op(tok) -> str:

@@ -46,6 +46,7 @@ class LowerOptions:
     liveness: bool = True  # variables not observable across ticks become definitions
     table_invar_rows: int = 32  # a table with at least this many rows: one aux VAR + INVAR per call
     atom_invar_size: int = 60  # a monitor atom bigger than this: aux VAR + INVAR
+    materialize_size: int | None = 40  # a define this big read twice or more: VAR + INVAR (None: never)
     permute_sets: bool = True  # try several coordinate orders for tuple sets
 
 
@@ -237,8 +238,45 @@ class _Lowerer:
                 inst.args = list(self.mon_env[mname])
 
         self.specs(env)
+        self.materialize()
         self.ts.defines = _topo(self.ts.defines)
         return self.ts
+
+    def materialize(self):
+        """A big define read in several places becomes one VAR pinned by one INVAR.
+
+        NuSMV expands a DEFINE at every use site; a VAR constrained by
+        ``INVAR v = expr`` is built once (DESIGN.md, performance facts)."""
+        limit = self.opts.materialize_size
+        if limit is None:
+            return
+        uses: dict = {}
+
+        def count(e):
+            for r in refs(e):
+                uses[r] = uses.get(r, 0) + 1
+
+        for d in self.ts.defines:
+            count(d.expr)
+        for v in self.ts.state_vars:
+            if v.next is not None:
+                count(v.next)
+        for a in self.ts.aux_vars:
+            count(a.expr)
+        for i in self.ts.instances:
+            for a in i.args:
+                count(a)
+        for p in self.ts.specs:
+            count(p.expr)
+        keep = []
+        for d in self.ts.defines:
+            if uses.get(d.name, 0) >= 2 and size(d.expr) >= limit and len(domain(d.type)) > 1 \
+                    and not _reads_instance(d.expr):
+                self.ts.aux_vars.append(AuxVar(d.name, d.type, d.expr, d.comment or "shared: VAR + INVAR"))
+                self.ts.notes.append(f"{d.name} is a VAR pinned by an INVAR (size {size(d.expr)}, {uses[d.name]} uses)")
+            else:
+                keep.append(d)
+        self.ts.defines = keep
 
     # ------------------------------------------------------------ expressions
     def expr(self, e, env, spec=False):
@@ -416,7 +454,7 @@ class _Lowerer:
     # -- tables ----------------------------------------------------------------
     def table_call(self, e: M.TableCall, env, spec):
         table: M.Table = self.model.tables[e.table]
-        args = tuple(self.expr(a, env, spec) for a in e.args)
+        args = tuple(self.share(self.expr(a, env, spec)) for a in e.args)
         key = (e.table, args)
         if key in self.table_cache:
             return self.table_cache[key]
@@ -881,6 +919,10 @@ class _Lowerer:
 
 _BIN = {"+": "add", "-": "sub", "*": "mul", "div": "div", "mod": "mod", "==": "eq", "!=": "ne", "<": "lt",
         "<=": "le", ">": "gt", ">=": "ge", "and": "and", "or": "or", "implies": "implies", "iff": "iff"}
+
+
+def _reads_instance(e) -> bool:
+    return any("." in r for r in refs(e))
 
 
 def _case(arms, default):

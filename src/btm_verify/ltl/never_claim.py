@@ -245,7 +245,7 @@ def _is_accept_all(b: Buchi, s: str) -> bool:
 
 def to_never_claim(b: Buchi, comment: str = "") -> str:
     """The automaton as a never claim in LTL2BA's dialect."""
-    if b.initial is None or not b.states:
+    if b.initial is None or not b.states or not b.edges:
         return f"never {{    /* {comment} */\nT0_init:\n\tfalse;\n}}\n"
     # a Spin label decides acceptance: make names agree with `accepting`
     names = {}

@@ -1,0 +1,89 @@
+"""`btm-verify check` end to end: exit codes, errors, options, JSON, interactive mode."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).parent.parent
+COUNTER = ROOT / "models" / "examples" / "counter.bt"
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "btm_verify.cli", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+pytestmark = pytest.mark.engine
+
+
+def test_exit_codes(nusmv):
+    assert cli("check", COUNTER, "--spec", "bounded").returncode == 0
+    run = cli("check", COUNTER, "--spec", "bounded", "--spec", "never_max")
+    assert run.returncode == 1 and "no cex ≤ 8" in run.stdout
+    assert "never_max" in run.stdout and "confirmed" in run.stdout
+
+
+def test_unknown_spec_is_a_usage_error(nusmv):
+    run = cli("check", COUNTER, "--spec", "nope")
+    assert run.returncode == 2
+    assert "no spec named 'nope'" in run.stderr and "never_max" in run.stderr
+    assert "Traceback" not in run.stderr
+
+
+def test_syntax_error_one_line(tmp_path):
+    bad = tmp_path / "bad.bt"
+    bad.write_text("model m\nblackboard { n: 0..3 = 0 }\naction a { n := }\ntree a\n")
+    run = cli("check", bad)
+    assert run.returncode == 2
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{bad}:3:"), run.stderr
+
+
+def test_missing_engine_message(tmp_path):
+    run = cli("check", COUNTER, "--engine", tmp_path / "no-such-nusmv")
+    assert run.returncode == 2
+    assert "btm-verify engine install" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_emit_smv_never_overwrites_the_model(tmp_path, nusmv):
+    model = tmp_path / "counter.bt"
+    model.write_text(COUNTER.read_text())
+    run = cli("check", model, "--emit-smv", model)
+    assert run.returncode == 2 and "refusing to overwrite" in run.stderr
+    assert model.read_text() == COUNTER.read_text()
+    smv = tmp_path / "counter.smv"
+    assert cli("check", model, "--spec", "bounded", "--emit-smv", smv).returncode == 0
+    assert "INVARSPEC" in smv.read_text() and "MODULE main" in smv.read_text()
+
+
+def test_interactive_gives_the_batch_results(tmp_path, nusmv):
+    reports = []
+    for extra in ([], ["--interactive"]):
+        out = tmp_path / f"r{len(reports)}.json"
+        assert cli("check", COUNTER, "--json", out, *extra).returncode == 1
+        reports.append(json.loads(out.read_text()))
+    strip = lambda rep: [(r["spec"], r["verdict"], r["trace"] and r["trace"]["ticks"]) for r in rep["results"]]
+    assert strip(reports[0]) == strip(reports[1])
+
+
+def test_bmc_finds_the_counterexample_and_bounds_the_rest(tmp_path, nusmv):
+    out = tmp_path / "bmc.json"
+    run = cli("check", COUNTER, "--method", "bmc", "--bound", "8", "--spec", "never_max", "--spec", "bounded", "--spec", "reaches_max",
+              "--json", out)
+    results = {r["spec"]: r for r in json.loads(out.read_text())["results"]}
+    assert results["never_max"]["verdict"] == "violated"
+    assert len(results["never_max"]["trace"]["ticks"]) == 5  # n reaches MAX = 5 after five ticks
+    assert results["bounded"]["verdict"] == "holds"  # een-sorensson's induction proves it
+    assert results["reaches_max"]["verdict"] == "unknown" and results["reaches_max"]["bound"] == 8
+    assert run.returncode == 1 and "no cex ≤ 8" in run.stdout
+
+
+def test_replay_rejects_garbage(tmp_path):
+    junk = tmp_path / "junk.json"
+    junk.write_text("{not json")
+    run = cli("replay", junk)
+    assert run.returncode == 2 and f"{junk}:1:2" in run.stderr
