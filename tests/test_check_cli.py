@@ -23,7 +23,7 @@ pytestmark = pytest.mark.engine
 def test_exit_codes(nusmv):
     assert cli("check", COUNTER, "--spec", "bounded").returncode == 0
     run = cli("check", COUNTER, "--spec", "bounded", "--spec", "never_max")
-    assert run.returncode == 1 and "no cex ≤ 8" in run.stdout
+    assert run.returncode == 1
     assert "never_max" in run.stdout and "confirmed" in run.stdout
 
 

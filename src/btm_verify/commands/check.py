@@ -14,9 +14,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from rich.console import Console
 from rich.table import Table
 
+from .. import terminal
 from ..errors import BtmError, EngineError
 from ..traces.render import render
 
@@ -81,8 +81,7 @@ def build_smv(args):
 
 
 def run(args) -> int:
-    console = Console(highlight=False, stderr=False)
-    err = Console(stderr=True, highlight=False)
+    console, err = terminal.console(), terminal.console(stderr=True)
     started = time.monotonic()
     with err.status(Elapsed("building the model")):
         model, monitors, ts, smv_text = build_smv(args)

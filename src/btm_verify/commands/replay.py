@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import json
 
-from rich.console import Console
 
+from .. import terminal
 from ..errors import BtmError, Location
 from ..traces.render import render
 from ..traces.ticktrace import FORMAT, from_dict
@@ -37,7 +37,7 @@ def run(args) -> int:
         traces = [t for t in traces if t.spec == args.spec]
     if not traces:
         raise BtmError(f"{args.trace}: no counterexample" + (f" for spec {args.spec}" if args.spec else ""))
-    console = Console(highlight=False)
+    console = terminal.console()
     for trace in traces:
         console.print(render(trace))
     return 0

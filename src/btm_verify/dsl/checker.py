@@ -23,7 +23,6 @@ Every problem is a `BtmError` with a Location and a hint; nothing else escapes.
 """
 from __future__ import annotations
 
-import csv
 import difflib
 import itertools
 from dataclasses import replace
@@ -38,7 +37,6 @@ from . import parser as P
 BUILTIN_FUNCS = {"min", "max", "abs", "clamp"}
 STATUS_FUNCS = {"success", "failure", "running", "active"}
 RESERVED = BUILTIN_FUNCS | STATUS_FUNCS | {"Status", "Verdict"}
-NODE_KINDS = {"sequence", "selector", "parallel", "inverter", "force", "repeat", "one_shot"}
 
 
 def _err(msg, loc, hint=None):
@@ -1191,10 +1189,7 @@ class Checker:
                 raise _err("an invariant is a condition without temporal operators", s.formula.loc,
                            f"write `spec {s.name} = ltl …` for a temporal property")
             return m.Spec(s.name, "invariant", expr=self._bool(s.formula, ctx), loc=s.loc)
-        f = self._formula(s.formula, ctx, s.kind)
-        if s.kind == "ctl" and not _ctl_ok(f):
-            raise _err("a CTL formula needs a path quantifier (A or E) on every temporal operator",
-                       s.formula.loc, "e.g. AG p, EF p, A[p U q]")
+        f = self._formula(s.formula, ctx, s.kind)  # CTL structure is enforced while building
         return m.Spec(s.name, s.kind, formula=f, loc=s.loc)
 
     def _view(self, v: P.ViewDecl) -> dict:
@@ -1211,10 +1206,6 @@ class Checker:
             e = self._expr(val, ctx)
             out[key] = e.value if isinstance(e, m.Lit) else e
         return out
-
-
-def _ctl_ok(f) -> bool:
-    return True  # structure enforced while building (_formula with kind 'ctl')
 
 
 def _rename_stmts(stmts, old, new) -> tuple:
