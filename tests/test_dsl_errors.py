@@ -176,3 +176,20 @@ def test_error_through_the_cli(name, tmp_path):
     assert r.returncode == 2, r.stderr
     assert "Traceback" not in r.stderr
     assert re.search(rf"^m\.bt:{line}:{col}: error: .*{re.escape(words)}", r.stderr, re.M), r.stderr
+
+
+def test_never_claim_checked_at_load(tmp_path):
+    claim = (Path(__file__).resolve().parents[1] / "models" / "examples" / "no_reversal.never").read_text()
+    (tmp_path / "c.never").write_text(claim)
+    model = ('enum Dir { left, right }\nblackboard { dir: Dir = left; v: Verdict = unknown }\n'
+             'monitor nr = never "c.never" where p0 = dir == left\naction g { v := test nr }\ntree g\n')
+    (tmp_path / "m.bt").write_text(model)
+    with pytest.raises(BtmError) as exc:
+        load(tmp_path / "m.bt")
+    assert (exc.value.loc.line, exc.value.loc.col) == (3, 9)
+    assert "undeclared atom(s) p1" in exc.value.message and exc.value.hint
+    (tmp_path / "c.never").write_text("never {\n  accept_init: if :: (p0) -> goto nowhere fi;\n}\n")
+    (tmp_path / "m.bt").write_text(model.replace("p0 = dir == left", "p0 = dir == left, p1 = true"))
+    with pytest.raises(BtmError) as exc:
+        load(tmp_path / "m.bt")
+    assert exc.value.loc.file == str(tmp_path / "c.never") and exc.value.loc.line == 2

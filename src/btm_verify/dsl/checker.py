@@ -965,6 +965,21 @@ class Checker:
             if pname in atoms:
                 raise _err(f"predicate '{pname}' is given twice", loc)
             atoms[pname] = self._bool(expr, ctx)
+        # read the claim now, so that a malformed claim or a predicate without a
+        # `where` binding is reported when the model is loaded
+        from ..ltl.never_claim import parse_never_claim
+
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise _err(f"cannot read never claim \"{d.file}\": {exc}", d.file_loc) from None
+        try:
+            parse_never_claim(text, atoms=tuple(sorted(atoms)), file=str(path))
+        except BtmError as exc:
+            if "undeclared atom" in exc.message:
+                raise _err(f"{exc.message} in never claim \"{d.file}\"", d.loc,
+                           "bind every predicate of the claim: where p0 = cond, p1 = cond") from None
+            raise
         return m.MonitorDecl(d.name, None, atoms, str(path), d.loc)
 
     # ------------------------------------------------------------------ statements

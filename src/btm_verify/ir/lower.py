@@ -99,7 +99,7 @@ class _Lowerer:
         members += list(STATUS_T.members) + list(VERDICT_T.members) + ["pending"]
         taken: set = set()
         for m in dict.fromkeys(members):
-            sym = symbol_for(m, taken)
+            sym = symbol_for(m, taken) if m not in ("succ", "verdict") else symbol_for("e_" + m, taken)
             taken.add(sym)
             self.ts.symbol_names[m] = sym
             self.namer.reserve(sym)
@@ -224,6 +224,9 @@ class _Lowerer:
                 if not isinstance(final, Ref):
                     final = Ref(self.define(f"{vname}_final", final, prov=Provenance("stage", var=vname, detail="final")))
                 info.final = final.name
+                p = self.prov.get(final.name)
+                if p is not None and p.kind == "stage":
+                    self.prov[final.name] = _replace(p, detail="final")
                 continue
             sv = self.state_of[vname]
             sv.next = final
@@ -378,10 +381,12 @@ class _Lowerer:
             return Const(e.value in vs)
         if dom is not None and all(isinstance(v, bool) for v in dom):
             return e if True in vs else not_(e)
-        if dom is not None and len(dom) - len(vs) < len(vs):
-            rest = [v for v in dom if v not in vs]
-            return not_(self._member_plain(e, rest, dom))
-        return self._member_plain(e, sorted(vs, key=_sortkey), dom)
+        pos = self._member_plain(e, sorted(vs, key=_sortkey), dom)
+        if dom is not None and len(dom) - len(vs) <= len(vs):
+            neg = not_(self._member_plain(e, [v for v in dom if v not in vs], dom))
+            if size(neg) < size(pos):
+                return neg
+        return pos
 
     def _member_plain(self, e, vs, dom):
         if len(vs) == 1:
@@ -879,7 +884,7 @@ class _Lowerer:
                 e = self.formula(spec.formula, env)
             else:
                 raise BtmError(f"unknown spec kind {spec.kind!r}", spec.loc)
-            self.ts.specs.append(Property(name, spec.kind, e, comment=spec.name))
+            self.ts.specs.append(Property(name, spec.kind, e, comment=spec.name, spec=spec.name))
 
     def _const_of(self, info):
         d = next(d for d in self.ts.defines if d.name == info.symbol)

@@ -431,6 +431,7 @@ class Property:
     kind: str  # 'invariant' | 'ltl' | 'ctl'
     expr: Expr
     comment: str = ""
+    spec: str = ""  # the model's spec name (`name` is the SMV property name; equal when legal)
 
 
 @dataclass

@@ -93,18 +93,36 @@ def _nodes(model, st: _State) -> list[NodeRun]:
     return out
 
 
-def _writes(st: _State) -> list[Write]:
+def statement_order(model) -> dict[str, int]:
+    """Statement id -> position in the model (actions in tree order, then the environment)."""
+    order: dict[str, int] = {}
+
+    def body(stmts):
+        for s in stmts:
+            order[s.id] = len(order)
+            if isinstance(s, If):
+                body(s.then)
+                body(s.other)
+
+    for n in walk(model.root):
+        if isinstance(n, Action):
+            body(n.body)
+    body(model.environment)
+    return order
+
+
+def _writes(st: _State, order: dict) -> list[Write]:
     out = []
     for var, stages in st.stages.items():
         prev = st.values.get(var)
         for _, stmt, node, value in sorted(stages, key=lambda s: s[0]):
             if value != prev:
-                out.append(Write(var, prev, value, node or "environment", stmt))
+                out.append(Write(var, prev, value, node or "environment", stmt, order.get(stmt, 0)))
             prev = value
-    return out
+    return sorted(out, key=lambda w: w.order)
 
 
-def _monitor_uses(model, st: _State, ran_nodes: set) -> list[MonitorUse]:
+def _monitor_uses(model, st: _State, ran_nodes: set, order: dict) -> list[MonitorUse]:
     out, current = [], dict(st.monitor_pre)
 
     def body(stmts, node):
@@ -120,7 +138,7 @@ def _monitor_uses(model, st: _State, ran_nodes: set) -> list[MonitorUse]:
                 before = current.get(s.monitor)
                 after = step.get("after", before) if s.mode == "commit" else before
                 out.append(MonitorUse(s.monitor, s.mode, node or "environment", s.id,
-                                      _plain(before), _plain(after), step.get("verdict")))
+                                      _plain(before), _plain(after), step.get("verdict"), order.get(s.id, 0)))
                 current[s.monitor] = after
 
     for n in walk(model.root):
@@ -163,13 +181,13 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
         n_ticks, final, final_choices = n - 1, states[-1].values, states[-1].choices
     else:
         n_ticks, final, final_choices = n, {}, {}
-    ticks = []
+    ticks, order = [], statement_order(model)
     for i in range(n_ticks):
         st = states[i]
         nodes = _nodes(model, st)
         ticks.append(Tick(i, st.values, st.choices, ticked=st.active.get(model.root.id, True),
-                          nodes=nodes, writes=_writes(st),
-                          monitors=_monitor_uses(model, st, {r.id for r in nodes})))
+                          nodes=nodes, writes=_writes(st, order),
+                          monitors=_monitor_uses(model, st, {r.id for r in nodes}, order)))
     return TickTrace(model.name, model.file, spec.name, spec.kind, result.verdict, ticks, final,
                      final_choices=final_choices, loop_start=loop, without_monitors=list(without_monitors),
                      derived=derived)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from rich.console import Group
 from rich.text import Text
 
-from .ticktrace import Tick, TickTrace
+from .ticktrace import Tick, TickTrace, Write
 
 STATUS_STYLE = {"success": ("✓", "green"), "failure": ("✗", "red"), "running": ("…", "yellow")}
 VERDICT_STYLE = {"safe": "green", "unsafe": "bold red", "unknown": "cyan"}
@@ -47,6 +47,19 @@ def header(trace: TickTrace) -> Text:
     return text
 
 
+def step_text(step) -> Text:
+    """One blackboard write (`var: old → new`) or monitor step (`commit M → verdict`)."""
+    if isinstance(step, Write):
+        return Text(f"{step.var}: {fmt(step.old)} → {fmt(step.new)}")
+    text = Text(f"{step.mode} {step.monitor} → ")
+    text.append(step.verdict, style=VERDICT_STYLE.get(step.verdict, "white"))
+    if step.mode == "commit":
+        text.append(f"   state {fmt(step.before)} → {fmt(step.after)}", style="dim")
+    else:
+        text.append("   (not advanced)", style="dim")
+    return text
+
+
 def render_tick(tick: Tick, loop_start: int | None) -> Text:
     text = Text()
     text.append(f"tick {tick.index}", style="bold")
@@ -76,13 +89,11 @@ def render_tick(tick: Tick, loop_start: int | None) -> Text:
         if run.name != run.id:
             text.append(f" [{run.id}]", style="dim")
         text.append("\n")
-        for m in monitors_by_node.pop(run.id, []):
-            text.append(f"{pad}    {m.mode} {m.monitor} → ")
-            text.append(m.verdict, style=VERDICT_STYLE.get(m.verdict, "white"))
-            change = f"state {fmt(m.before)}" + (f" → {fmt(m.after)}" if m.mode == "commit" else " (not advanced)")
-            text.append(f"   {change}\n", style="dim")
-        for w in writes_by_node.pop(run.id, []):
-            text.append(f"{pad}    {w.var}: {fmt(w.old)} → {fmt(w.new)}\n")
+        steps = monitors_by_node.pop(run.id, []) + writes_by_node.pop(run.id, [])
+        for step in sorted(steps, key=lambda e: e.order):
+            text.append(f"{pad}    ")
+            text.append_text(step_text(step))
+            text.append("\n")
     for node, writes in writes_by_node.items():  # environment update and other writers
         for w in writes:
             text.append(f"  {node}: {w.var}: {fmt(w.old)} → {fmt(w.new)}\n", style="blue")

@@ -32,6 +32,7 @@ class Write:
     new: object
     node: str
     stmt: str
+    order: int = 0  # position of `stmt` in the model: writes and monitor steps interleave by it
 
 
 @dataclass
@@ -43,6 +44,7 @@ class MonitorUse:
     before: object
     after: object
     verdict: str
+    order: int = 0
 
 
 @dataclass
