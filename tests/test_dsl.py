@@ -54,13 +54,13 @@ def test_design_example():
     assert model.enums["Move"].members == ("left", "right", "up", "down", "stay")
     policy = model.tables["policy"]
     assert len(policy.rows) == 10 ** 4 and policy.default is None
-    # loop monitor: 8 distinct predicates, numbered left to right
+    # loop monitor: `move != right` is `not (move == right)`: 4 predicates, left to right
     loop = model.monitors["loop"]
-    assert sorted(loop.atoms) == [f"p{i}" for i in range(8)]
+    assert sorted(loop.atoms) == [f"p{i}" for i in range(4)]
     assert loop.atoms["p0"] == m.Binary("==", m.Var("move", model.enums["Move"]),
                                         m.Lit("left", model.enums["Move"]), m.BOOL)
     collision = model.monitors["collision"]
-    assert collision.formula == F.UnOp("G", F.Atom("p0")), "G not(...) keeps `not` inside the atom"
+    assert collision.formula == F.UnOp("G", F.Not(F.Atom("p0"))), "G not(...): the negation is pulled out"
     guard = model.node("guard")
     kinds = [type(s).__name__ for s in guard.body]
     assert kinds == ["Assign", "MonitorStmt", "If", "MonitorStmt", "If", "Return"]

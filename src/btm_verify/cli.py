@@ -59,6 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     except InternalError as exc:
         print(f"btm-verify: internal error (a bug in btm-verify, please report it): {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # e.g. piped into `head`
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print("btm-verify: interrupted", file=sys.stderr)
         return 2

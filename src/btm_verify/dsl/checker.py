@@ -115,6 +115,16 @@ class Ctx:
 CONST_CTX = Ctx("a constant", vars=False, env=False)
 
 
+def _literal(e: m.Expr) -> F.Formula:
+    """An atom with its negations pulled out (`a != b` is `not (a == b)`), so
+    that a condition and its negation share one predicate p_i, as in the paper."""
+    if isinstance(e, m.Unary) and e.op == "not":
+        return F.Not(_literal(e.arg))
+    if isinstance(e, m.Binary) and e.op == "!=":
+        return F.Not(F.Atom(m.Binary("==", e.left, e.right, e.type, e.loc)))
+    return F.Atom(e)
+
+
 class Checker:
     def __init__(self, ast: P.ModelAst, file: str, base_dir: Path):
         self.ast = ast
@@ -921,7 +931,7 @@ class Checker:
             e = self._bool(ast, ctx)
             if isinstance(e, m.Lit):
                 return F.TRUE if e.value else F.FALSE
-            return F.Atom(e)
+            return _literal(e)
         if isinstance(ast, P.Unop) and ast.op == "not":
             return F.Not(self._formula(ast.arg, ctx, kind))
         if isinstance(ast, P.Binop) and ast.op in ("and", "or", "implies", "iff"):
