@@ -94,4 +94,4 @@ def test_cli_simulate(monkeypatch, tmp_path, capsys):
     assert len(doc["trace"]) == 6 and doc["seed"] == 2
     assert rc == (1 if any(doc["summary"]["violations"].values()) else 0)
     rc = cli.main(["simulate", "model.bt", "--without-monitor", "nope"])
-    assert rc == 2 and "unknown monitor 'nope'" in capsys.readouterr().err
+    assert rc == 2 and "no monitor named 'nope'" in capsys.readouterr().err

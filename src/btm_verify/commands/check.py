@@ -9,7 +9,6 @@ holds, 1 if one is violated, 2 on any error (also when a verdict is unknown).
 from __future__ import annotations
 
 import json
-import os
 import tempfile
 import time
 from pathlib import Path
@@ -18,19 +17,14 @@ from rich.table import Table
 
 from .. import terminal
 from ..errors import BtmError, EngineError
+from ..pipeline import add_model_arguments, lower_model, output_path
 from ..traces.render import render
 
 
 def add_arguments(p):
-    p.add_argument("file", help="the .bt model")
+    add_model_arguments(p)
     p.add_argument("--spec", action="append", default=[], metavar="NAME", help="a spec to check (repeatable)")
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
-    p.add_argument("--without-monitor", action="append", default=[], metavar="NAME",
-                   help="remove this monitor's statements from the tree (repeatable)")
-    p.add_argument("--encoding", choices=["dfa", "subset"], default="dfa", help="monitor encoding (default dfa)")
-    p.add_argument("--translator", choices=["builtin", "ltl2ba", "spin"], default="builtin",
-                   help="LTL to Büchi translator for the monitors (default builtin)")
-    p.add_argument("--translator-path", metavar="PATH", help="path of the ltl2ba or spin binary")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3"], default="auto")
     p.add_argument("--bound", type=int, metavar="K", help="BMC bound (default 20 with --method bmc)")
@@ -52,45 +46,18 @@ def select_specs(model, names: list[str]) -> list:
     return [model.specs[n] for n in dict.fromkeys(names)]
 
 
-def safe_output_path(path: str, inputs: list[str]) -> Path:
-    """Refuse to write over an input file."""
-    out = Path(path)
-    for given in inputs:
-        if out.exists() and os.path.samefile(out, given):
-            raise BtmError(f"refusing to overwrite the input file {given}", hint="choose another output path")
-    return out
-
-
-def build_smv(args):
-    """Model → (checked model, monitors, transition system, .smv text)."""
-    from ..dsl import load
-    from ..ir.lower import lower
-    from ..monitors.build import build_monitor
-    from ..smv.emit import render as render_smv
-
-    model = load(args.file)
-    if args.without_monitor:
-        model = model.without_monitors(args.without_monitor)
-    monitors = {
-        name: build_monitor(decl, encoding=args.encoding, translator=args.translator,
-                            translator_path=args.translator_path)
-        for name, decl in model.monitors.items()
-    }
-    ts = lower(model, monitors)
-    return model, monitors, ts, render_smv(ts)
-
-
 def run(args) -> int:
     console, err = terminal.console(), terminal.console(stderr=True)
     started = time.monotonic()
     with err.status(Elapsed("building the model")):
-        model, monitors, ts, smv_text = build_smv(args)
+        lowered = lower_model(args)
+        model, monitors, ts, smv_text = lowered.model, lowered.monitors, lowered.ts, lowered.smv
         specs = select_specs(model, args.spec)
     from ..engines import Property, find_engine
 
     engine = find_engine(args.engine)
     if args.emit_smv:
-        out = safe_output_path(args.emit_smv, [args.file] + ([args.json] if args.json else []))
+        out = output_path(args.emit_smv, [args.file] + ([args.json] if args.json else []))
         out.write_text(smv_text)
     properties = [Property(s.name, s.kind) for s in specs]
     bound = args.bound if args.bound is not None else (20 if args.method == "bmc" else None)
@@ -120,7 +87,7 @@ def run(args) -> int:
                 console.print(render(trace))
                 show_view(console, model, trace)
     if args.json:
-        write_json(safe_output_path(args.json, [args.file]), model, engine, reports, args)
+        write_json(output_path(args.json, [args.file]), model, engine, reports, args)
     if fault is not None:
         raise fault
     verdicts = {r.verdict for r, _ in reports}

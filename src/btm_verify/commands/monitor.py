@@ -12,32 +12,24 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import BtmError
+from ..pipeline import add_model_arguments, build_monitors, load_model
 
 
 def add_arguments(p):
-    p.add_argument("file", help="the .bt model")
+    add_model_arguments(p, without=False)
     p.add_argument("--name", required=True, metavar="M", help="the monitor to generate")
     p.add_argument("--lang", choices=["python", "c"], required=True, help="target language")
-    p.add_argument("--encoding", choices=["dfa", "subset"], default="dfa",
-                   help="dfa: exact LTL3 automaton (default); subset: set of Büchi states (the paper's)")
-    p.add_argument("--translator", choices=["builtin", "ltl2ba", "spin"], default="builtin",
-                   help="LTL to Büchi translator (default builtin)")
-    p.add_argument("--translator-path", metavar="PATH", help="path of the ltl2ba or spin binary")
     p.add_argument("--driver", action="store_true", help="C: also write a stdin test driver")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
 
 
 def load_monitor(args):
-    from ..dsl import load
-    from ..monitors.build import build_monitor
-
-    model = load(args.file)
+    model = load_model(args)
     if args.name not in model.monitors:
         known = ", ".join(model.monitors) or "none"
         raise BtmError(f"no monitor named {args.name!r}", hint=f"the model's monitors: {known}")
     decl = model.monitors[args.name]
-    mon = build_monitor(decl, encoding=args.encoding, translator=args.translator,
-                        translator_path=args.translator_path)
+    mon = build_monitors(model, args, [args.name])[args.name]
     return model, decl, mon
 
 

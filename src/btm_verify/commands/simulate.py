@@ -11,17 +11,16 @@ import json
 import random
 from dataclasses import dataclass, field
 
+from .. import terminal
 from ..errors import BtmError
+from ..interp import monitors_used
+from ..pipeline import add_model_arguments, build_monitors, load_model
 
 
 def add_arguments(p):
-    p.add_argument("file", help="the .bt model")
+    add_model_arguments(p)
     p.add_argument("--ticks", type=int, default=20, metavar="N", help="number of ticks (default 20)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
-    p.add_argument("--without-monitor", action="append", default=[], metavar="M",
-                   help="remove monitor M's statements (repeatable)")
-    p.add_argument("--encoding", choices=["dfa", "subset"], default="dfa",
-                   help="monitor encoding (default dfa)")
     p.add_argument("--json", metavar="PATH", help="also write the trace as JSON")
     p.add_argument("--quiet", "-q", action="store_true", help="print the summary only")
     p.add_argument("--no-view", action="store_true", help="do not draw the model's view (e.g. grid)")
@@ -84,36 +83,17 @@ def simulate(model, monitors: dict, ticks: int, seed: int, on_tick=None) -> SimR
     return out
 
 
-def build_monitors(model, encoding: str) -> dict:
-    from ..interp import monitors_used
-
-    used = monitors_used(model)
-    if not used:
-        return {}
-    from ..monitors.build import build_monitor
-
-    return {name: build_monitor(model.monitors[name], encoding=encoding) for name in used}
-
-
 def run(args) -> int:
-    from rich.console import Console
     from rich.table import Table
 
-    from ..dsl import load
     from ..interp.render import print_tick, tick_json
 
     if args.ticks < 0:
         raise BtmError("--ticks must be at least 0")
-    model = load(args.file)
-    unknown = sorted(set(args.without_monitor) - set(model.monitors))
-    if unknown:
-        raise BtmError(f"unknown monitor {unknown[0]!r}",
-                       hint="monitors: " + (", ".join(model.monitors) or "none"))
-    if args.without_monitor:
-        model = model.without_monitors(args.without_monitor)
-    monitors = build_monitors(model, args.encoding)
+    model = load_model(args)
+    monitors = build_monitors(model, args, monitors_used(model))
 
-    console = Console(highlight=False)
+    console = terminal.console()
     trace = []
 
     def on_tick(i, state, r, violated, n_unsafe):
