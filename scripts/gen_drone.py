@@ -546,13 +546,16 @@ def _smv_set(boxes, names) -> str:
 
 def reference_smv(grid: Grid, policy: np.ndarray | None = None, collision: bool = True,
                   loop: bool = True, policy_as: str = "define", encoding: str = "detour",
-                  choice_as: str = "ivar", liveness_as: str = "ltl") -> str:
+                  choice_as: str = "ivar", liveness_as: str = "ltl", renew_at: str = "start") -> str:
     """A hand-written NuSMV model of the same system: state = position, goal and
     the loop monitor's last move; the new goal is an input variable
     (choice_as='ivar') or a free state variable ('var'); the policy is a DEFINE
     (policy_as='define') or one variable constrained by INVAR ('invar', only
     with choice_as='var': NuSMV forbids inputs in INVAR); liveness is checked
     as LTL `G F p` or as the equivalent CTL `AG AF p` (liveness_as='ctl').
+    renew_at='end' models the tree with the new-goal selector last in the
+    tick (decide, guard, fly, then renew the goal): the same sequence of moves,
+    with the policy reading only state variables.
     One step = one tick; the specs mean the same as the .bt model's."""
     policy = shortest_path_policy(grid) if policy is None else policy
     sets = policy_sets(grid, policy) if encoding == "detour" else full_policy_sets(grid, policy)
@@ -586,8 +589,12 @@ def reference_smv(grid: Grid, policy: np.ndarray | None = None, collision: bool 
     w("  at_goal := x = goal_x & y = goal_y;")
     w(f"  blocked := {obs_goal};")
     w("  renew := at_goal | blocked;")
-    w("  g1x := renew ? ng_x : goal_x;")
-    w("  g1y := renew ? ng_y : goal_y;")
+    if renew_at == "start":
+        w("  g1x := renew ? ng_x : goal_x;")
+        w("  g1y := renew ? ng_y : goal_y;")
+    else:  # the policy reads the goal of the previous tick
+        w("  g1x := goal_x;")
+        w("  g1y := goal_y;")
     if policy_as == "define":
         w(f"  act := {policy_expr};")
     w("  dx := case act = left : -1; act = right : 1; TRUE : 0; esac;")
@@ -601,21 +608,28 @@ def reference_smv(grid: Grid, policy: np.ndarray | None = None, collision: bool 
     w("  speed := col_unsafe | loop_unsafe ? 1 : 2;")
     w(f"  nx := x + speed * dx < 0 ? 0 : (x + speed * dx > {hi} ? {hi} : x + speed * dx);")
     w(f"  ny := y + speed * dy < 0 ? 0 : (y + speed * dy > {hi} ? {hi} : y + speed * dy);")
+    w("  arrived := nx = goal_x & ny = goal_y;")
+    live = "at_goal" if renew_at == "start" else "arrived"
     if policy_as == "invar":
         w(f"INVAR act = {policy_expr}")
     w("ASSIGN")
     w(f"  init(x) := {sx};  init(y) := {sy};  init(goal_x) := {sx};  init(goal_y) := {sy};")
     w("  init(last) := none;")
-    w("  next(x) := nx;  next(y) := ny;  next(goal_x) := g1x;  next(goal_y) := g1y;")
+    if renew_at == "start":
+        w("  next(x) := nx;  next(y) := ny;  next(goal_x) := g1x;  next(goal_y) := g1y;")
+    else:
+        w("  next(x) := nx;  next(y) := ny;")
+        w("  next(goal_x) := arrived | blocked ? ng_x : goal_x;")
+        w("  next(goal_y) := arrived | blocked ? ng_y : goal_y;")
     if loop:
         w("  next(last) := loop_unsafe ? none : (act = stay ? none : act);")
     else:
         w("  next(last) := none;")
     w(f"INVARSPEC NAME safety := !({obs_xy})")
     if liveness_as == "ltl":
-        w(f"LTLSPEC NAME liveness := G F (at_goal | ({obs_goal}))")
+        w(f"LTLSPEC NAME liveness := G F ({live} | ({obs_goal}))")
     else:
-        w(f"CTLSPEC NAME liveness := AG AF (at_goal | ({obs_goal}))")
+        w(f"CTLSPEC NAME liveness := AG AF ({live} | ({obs_goal}))")
     return "\n".join(L) + "\n"
 
 

@@ -173,9 +173,10 @@ def and_(*args: Expr) -> Expr:
         if a == FALSE:
             return FALSE
         if isinstance(a, Op) and a.op == "and":
-            out.extend(x for x in a.args if x not in out)
-        elif a not in out:
-            out.append(a)
+            for x in a.args:
+                _add_unique(out, x)
+        else:
+            _add_unique(out, a)
     if not out:
         return TRUE
     if len(out) == 1:
@@ -191,14 +192,22 @@ def or_(*args: Expr) -> Expr:
         if a == TRUE:
             return TRUE
         if isinstance(a, Op) and a.op == "or":
-            out.extend(x for x in a.args if x not in out)
-        elif a not in out:
-            out.append(a)
+            for x in a.args:
+                _add_unique(out, x)
+        else:
+            _add_unique(out, a)
     if not out:
         return FALSE
     if len(out) == 1:
         return out[0]
     return Op("or", tuple(out))
+
+
+def _add_unique(out: list, a: Expr):
+    # dedupe cheaply: deep equality of big operands is expensive and never needed for correctness
+    if len(out) < 12 and a in out:
+        return
+    out.append(a)
 
 
 def not_(a: Expr) -> Expr:
