@@ -15,7 +15,7 @@ from btm_verify.ir.lower import LowerOptions, lower
 from btm_verify.ir.names import KEYWORDS, Namer
 from btm_verify.smv.emit import render
 from randmodels import random_case
-from test_smv_support import BOOL, STATUS, I, b, inv, lit, make_model, ret, var, variable
+from test_smv_support import BOOL, I, b, inv, lit, make_model, ret, var, variable
 
 X4 = I(0, 3)
 x, y = var("x", X4), var("y", X4)
@@ -71,7 +71,7 @@ def defines_env(ts, base):
 
 def test_liveness_classifies_variables():
     body = (
-        M.Assign("a#1", "tmp", b("+", x, lit(1), I(1, 4)) if False else M.Binary("+", x, lit(0), X4)),  # written first
+        M.Assign("a#1", "tmp", M.Binary("+", x, lit(0), X4)),  # written before any read: derived
         M.Assign("a#2", "x", plus1("x")),                 # read before written: state
         M.If("a#3", b("<", var("tmp", X4), lit(2)), (M.Assign("a#4", "half", lit(1)),), ()),  # maybe written
         M.Assign("a#5", "shown", var("tmp", X4)),          # written, read by a spec

@@ -39,9 +39,10 @@ def test_random_models_agree_with_interpreter(nusmv, seed):
 
 @pytest.mark.parametrize("seed", range(0, 40, 4))
 def test_without_liveness_pass_same_verdicts(nusmv, seed):
-    """All variables as state gives the same verdicts as the liveness-optimised model."""
+    """Every optimisation off (all variables state, no INVAR sharing, free choices) gives the same verdicts."""
     case = random_case(seed)
     monitors = case.monitors("dfa")
     ts, text = lower_render(case.model, monitors)
-    ts2, text2 = lower_render(case.model, monitors, liveness=False, materialize_size=None)
+    ts2, text2 = lower_render(case.model, monitors, liveness=False, materialize_size=None,
+                              pin_unused_choices=False)
     assert check_all(nusmv, text, ts.properties) == check_all(nusmv, text2, ts2.properties)

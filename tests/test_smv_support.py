@@ -1,19 +1,12 @@
 """Shared helpers for the lowering/SMV tests: tiny Model builders and a NuSMV runner.
 
 Models are built directly from dsl/model.py dataclasses (no parser needed).
-The NuSMV runner uses the engine layer when it is importable, otherwise
-runs the binary in batch mode with a -source script.
+Engine checks go through the engine layer (fixture `nusmv`).
 """
 from __future__ import annotations
 
-import os
-import re
-import shutil
-import subprocess
 import tempfile
 from pathlib import Path
-
-import pytest
 
 from btm_verify.dsl import model as M
 from btm_verify.ltl import formula as L

@@ -22,7 +22,6 @@ Rules (see docs/ir.md for the full story and an emitted example):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import groupby
 
 from ..dsl import model as M
 from ..errors import BtmError, InternalError
@@ -32,7 +31,7 @@ from . import analysis
 from .names import KEYWORDS, Namer, sanitize, symbol_for
 from .provenance import Provenance
 from .ts import (
-    BOOL, FALSE, STATUS_T, TRUE, VERDICT_T, AuxVar, BoolT, Case, ChoiceVar, Const, Define, EnumT,
+    BOOL, FALSE, STATUS_T, TRUE, VERDICT_T, AuxVar, Case, ChoiceVar, Const, Define, EnumT,
     Instance, IntT, Ite, Member, ModuleDef, MonitorInfo, Op, Property, Ref, StateVar, Temporal,
     TransitionSystem, VarInfo, and_, binop, domain, eq, infer, int_type_of, ite, ne, not_, or_,
     refs, size,
@@ -46,6 +45,7 @@ class LowerOptions:
     liveness: bool = True  # variables not observable across ticks become definitions
     table_invar_rows: int = 32  # a table with at least this many rows: one aux VAR + INVAR per call
     atom_invar_size: int = 60  # a monitor atom bigger than this: aux VAR + INVAR
+    pin_unused_choices: bool = True  # INVAR: a choice whose statement does not run takes its first value
     materialize_size: int | None = 40  # a define this big read twice or more: VAR + INVAR (None: never)
     permute_sets: bool = True  # try several coordinate orders for tuple sets
 
@@ -664,6 +664,13 @@ class _Lowerer:
         env[var] = Ref(name)
         return env
 
+    def ran(self, s, node, rc, monitor=None):
+        """`ran_<stmt>`: statement s runs in this tick (traces show only the choices
+        and monitor steps of statements that ran)."""
+        self.define(f"ran_{s.id}", rc, BOOL, Provenance("aux", monitor=monitor, stmt=s.id,
+                                                        node=node.id if node else None, detail="ran"),
+                    comment=f"{s.id} runs in this tick")
+
     def stmts(self, body, rc, pc, env, node, returns) -> dict:
         """rc: run condition (node active and path); pc: path condition inside the node."""
         for s in body:
@@ -685,6 +692,11 @@ class _Lowerer:
                     self.prov[name] = _with_map(Provenance("choice", var=s.var, stmt=s.id, node=node.id if node else None,
                                                            detail=s.choice), self.dmap(typ))
                     value = Ref(name)
+                    self.ran(s, node, rc)
+                    if self.opts.pin_unused_choices and rc != TRUE:
+                        # a choice matters only when its statement runs: elsewhere pin it to one
+                        # value, so the reachable set does not carry every irrelevant value
+                        self.ts.invars.append(or_(rc, eq(value, Const(domain(typ)[0]))))
                 env = self.stage(s.var, s, node, rc, value, env)
             elif isinstance(s, M.If):
                 c = self.expr(s.cond, env)
@@ -839,8 +851,7 @@ class _Lowerer:
                 self.prov[sym] = Provenance("monitor_state", monitor=s.monitor, stmt=s.id, node=nid,
                                             detail=("succ" if det == "q" else f"succ {det}"))
         verdict = Ref(f"{inst}.verdict")
-        self.define(f"ran_{s.id}", rc, BOOL, Provenance("aux", monitor=s.monitor, stmt=s.id, node=nid, detail="ran"),
-                    comment=f"{s.mode} {s.monitor} at {s.id} runs in this tick (read by the trace builder)")
+        self.ran(s, node, rc, monitor=s.monitor)
         env = self.stage(s.var, s, node, rc, verdict, env)
         self.ts.monitors[s.monitor].steps.append((s.id, nid, inst))
         if s.mode == "commit":

@@ -37,7 +37,8 @@ class _State:
     """One engine trace state, split by provenance kind."""
 
     def __init__(self, raw: dict, prov: dict):
-        self.values, self.choices, self.active, self.status = {}, {}, {}, {}
+        self.values, self.active, self.status, self.ran = {}, {}, {}, {}
+        choices = {}  # choice name -> (statement, value)
         self.stages: dict[str, list] = {}  # var -> [(stage, stmt, node, value)]
         self.steps: dict[str, dict] = {}  # stmt -> {'verdict', 'succ', 'after', 'ran', ...}
         self.monitor_pre: dict[str, object] = {}
@@ -49,7 +50,7 @@ class _State:
             if p.kind == "var":
                 self.values[p.var] = v
             elif p.kind == "choice":
-                self.choices[p.detail] = v
+                choices[p.detail] = (p.stmt, v)
             elif p.kind == "active":
                 self.active[p.node] = bool(v)
             elif p.kind == "status":
@@ -66,7 +67,9 @@ class _State:
                     step = self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})
                     self._put(step, key[0], key, v)
             elif p.kind == "aux" and p.detail == "ran" and p.stmt is not None:
-                self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})["ran"] = bool(v)
+                self.ran[p.stmt] = bool(v)
+        # a choice whose statement did not run is pinned to some value: not part of the tick
+        self.choices = {c: v for c, (stmt, v) in choices.items() if self.ran.get(stmt, True)}
 
     @staticmethod
     def _put(target: dict, slot: str, key: list, v):
@@ -132,7 +135,7 @@ def _monitor_uses(model, st: _State, ran_nodes: set, order: dict) -> list[Monito
                 body(s.other, node)
             elif isinstance(s, MonitorStmt) and s.id in st.steps:
                 step = st.steps[s.id]
-                ran = step.get("ran", node in ran_nodes)
+                ran = st.ran.get(s.id, node in ran_nodes)
                 if not ran:
                     continue
                 before = current.get(s.monitor)
