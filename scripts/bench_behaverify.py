@@ -181,24 +181,25 @@ def instantiate_template(n: int, family: str, dest: Path) -> Path:
     return dest
 
 
-def behaverify_tree(key: str) -> tuple[Path, str]:
-    """(the .tree file for grid `key`, where it came from)."""
-    if key in PAPER_TREES:
+def behaverify_tree(key: str, policy: str = "paper") -> tuple[Path, str]:
+    """(the .tree file for grid `key`, where it came from). policy 'paper': the
+    paper's complete model where there is one; 'ours': always the template."""
+    if key in PAPER_TREES and policy == "paper":
         return PAPER_TREES[key], f"paper model {PAPER_TREES[key].name}"
     n, family = parse_grid(key)
-    dest = OUT / "trees" / f"behaverify_{family}_{n}x{n}_design_time.tree"
+    dest = OUT / "trees" / f"behaverify_{family}_{n}x{n}_design_time_ourpolicy.tree"
     instantiate_template(n, family, dest)
     return dest, f"template + {grid_json(n, family).name}, our policy"
 
 
 # --------------------------------------------------------------------------- BehaVerify .smv
 
-def behaverify_smv(key: str, regenerate: bool = False) -> dict:
+def behaverify_smv(key: str, regenerate: bool = False, policy: str = "paper") -> dict:
     """Generate BehaVerify's .smv for grid `key` (cached by the .tree's hash) and
     its NuSMV-compatible rewrite. Returns {'smv', 'raw', 'gen_s', 'source', 'rewrites'}."""
-    tree, source = behaverify_tree(key)
+    tree, source = behaverify_tree(key, policy)
     digest = hashlib.sha256(tree.read_bytes()).hexdigest()[:16]
-    work = OUT / key
+    work = OUT / (key if key not in PAPER_TREES or policy == "paper" else f"{key}_ourpolicy")
     meta_path = work / "meta.json"
     if not regenerate and meta_path.exists():
         meta = json.loads(meta_path.read_text())
@@ -499,6 +500,9 @@ def main(argv=None) -> int:
     ap.add_argument("--liveness-timeout", type=float, default=300.0,
                     help="seconds per liveness run (default 300)")
     ap.add_argument("--quick", action="store_true", help="10x10 dense and sparse, safety only")
+    ap.add_argument("--bv-policy", choices=("paper", "ours"), default="paper",
+                    help="BehaVerify's policy table on the 10x10 grids: the paper's model (default) or "
+                         "the template filled with our controller (as on every other grid)")
     ap.add_argument("--regenerate", action="store_true", help="regenerate BehaVerify's .smv even if cached")
     ap.add_argument("--nusmv", help="NuSMV binary (default: btm-verify's engine discovery)")
     ap.add_argument("--csv", type=Path, default=CSV_PATH)
@@ -520,7 +524,7 @@ def main(argv=None) -> int:
     bv_meta, our_meta, rows = {}, {}, []
     for grid, spec in plan:
         if grid not in bv_meta:
-            bv_meta[grid] = behaverify_smv(grid, args.regenerate)
+            bv_meta[grid] = behaverify_smv(grid, args.regenerate, args.bv_policy)
             our_meta[grid] = our_model(grid)
         bv, (bt, our_source) = bv_meta[grid], our_meta[grid]
         timeout = args.timeout if spec == "safety" else args.liveness_timeout

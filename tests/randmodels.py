@@ -559,7 +559,7 @@ class _Gen:
         used = set()
         for n in m.walk(root):
             if isinstance(n, m.Action):
-                used |= {s.monitor for s in _all_stmts(n.body) if isinstance(s, m.MonitorStmt)}
+                used |= {s.monitor for s in m.statements(n.body) if isinstance(s, m.MonitorStmt)}
         decls = [d for d in decls if d.name in used]
         dfa = {k: v for k, v in dfa.items() if k in used}
         subset = {k: v for k, v in subset.items() if k in used}
@@ -569,14 +569,6 @@ class _Gen:
                            monitors=decls, environment=env, prerequisite=prereq, specs=specs,
                            name=f"rand{seed}")
         return RandomCase(seed, model, dfa, subset, cat)
-
-
-def _all_stmts(body):
-    for s in body:
-        yield s
-        if isinstance(s, m.If):
-            yield from _all_stmts(s.then)
-            yield from _all_stmts(s.other)
 
 
 def state_space_bound(model: m.Model, monitors: dict) -> int:

@@ -460,6 +460,16 @@ def walk(node: Node):
         yield from walk(c)
 
 
+def statements(body) -> list:
+    """The statements of a body in order, those inside `If` branches included."""
+    out = []
+    for s in body:
+        out.append(s)
+        if isinstance(s, If):
+            out += statements(s.then) + statements(s.other)
+    return out
+
+
 @dataclass(frozen=True)
 class NodeMemory:
     """What a node remembers between ticks, and when it forgets.
@@ -507,6 +517,15 @@ class Model:
 
     def nodes(self):
         return list(walk(self.root))
+
+    def statements(self) -> list:
+        """Every statement: the actions' in tree order, then the environment's."""
+        bodies = [n.body for n in walk(self.root) if isinstance(n, Action)] + [self.environment]
+        return [s for body in bodies for s in statements(body)]
+
+    def monitors_used(self) -> list:
+        """The monitors some monitor statement uses, in order of first use."""
+        return list(dict.fromkeys(s.monitor for s in self.statements() if isinstance(s, MonitorStmt)))
 
     def node(self, node_id: str) -> Node:
         for n in walk(self.root):

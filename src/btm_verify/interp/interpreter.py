@@ -68,24 +68,9 @@ class _Strict(Mapping):
         return len(self.d)
 
 
-def _stmts(body):
-    for s in body:
-        yield s
-        if isinstance(s, m.If):
-            yield from _stmts(s.then)
-            yield from _stmts(s.other)
-
-
 def monitors_used(model: m.Model) -> list[str]:
     """Names of the monitors that some monitor statement (tree or environment) uses."""
-    out = []
-    bodies = [n.body for n in m.walk(model.root) if isinstance(n, m.Action)]
-    bodies.append(model.environment)
-    for body in bodies:
-        for s in _stmts(body):
-            if isinstance(s, m.MonitorStmt) and s.monitor not in out:
-                out.append(s.monitor)
-    return out
+    return model.monitors_used()
 
 
 class _Tick:
@@ -133,22 +118,17 @@ class Interpreter:
         self._mem_default = {n.id: self._memory_default(n) for n in self.memory_nodes}
 
         # statements, choices and monitors used
-        all_stmts = []
-        for n in self.nodes:
-            if isinstance(n, m.Action):
-                all_stmts.extend(_stmts(n.body))
-        all_stmts.extend(_stmts(model.environment))
+        all_stmts = model.statements()
+        env_stmts = m.statements(model.environment)
         self._choice_domains: dict[str, tuple] = {}
-        used_monitors = []
+        used_monitors = model.monitors_used()
         for s in all_stmts:
             if isinstance(s, m.Choose):
                 prev = self._choice_domains.get(s.choice)
                 if prev is not None and prev != tuple(s.values):
                     raise InternalError(f"interpreter: choice {s.choice!r} declared twice")
                 self._choice_domains[s.choice] = tuple(s.values)
-            if isinstance(s, m.MonitorStmt) and s.monitor not in used_monitors:
-                used_monitors.append(s.monitor)
-            if isinstance(s, m.Return) and any(s is x for x in _stmts(model.environment)):
+            if isinstance(s, m.Return) and any(s is x for x in env_stmts):
                 raise InternalError("interpreter: `return` in the environment")
         for name in used_monitors:
             if name not in self.monitor_objs:

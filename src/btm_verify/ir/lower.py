@@ -54,14 +54,6 @@ def lower(model: M.Model, monitors: dict, options: LowerOptions | None = None) -
     return _Lowerer(model, monitors, options or LowerOptions()).run()
 
 
-def _all_stmts(stmts):
-    for s in stmts:
-        yield s
-        if isinstance(s, M.If):
-            yield from _all_stmts(s.then)
-            yield from _all_stmts(s.other)
-
-
 class _Lowerer:
     def __init__(self, model: M.Model, monitors: dict, opts: LowerOptions):
         self.model = model
@@ -165,8 +157,7 @@ class _Lowerer:
         self._symbols()
         self.poss = analysis.possible_statuses(model.root)
         live, written = analysis.state_variables(model, self.poss)
-        all_stmts = [s for n in model.nodes() if isinstance(n, M.Action) for s in _all_stmts(n.body)]
-        all_stmts += list(_all_stmts(model.environment))
+        all_stmts = model.statements()
         for s in all_stmts:
             if isinstance(s, M.MonitorStmt) and s.mode == "commit":
                 self.mon_commit.add(s.monitor)

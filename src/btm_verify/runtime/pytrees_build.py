@@ -39,22 +39,8 @@ def package_name(model: m.Model) -> str:
     return _ident(model.name).lower() + "_bt"
 
 
-def _stmts(body):
-    for s in body:
-        yield s
-        if isinstance(s, m.If):
-            yield from _stmts(s.then)
-            yield from _stmts(s.other)
-
-
 def used_monitors(model: m.Model) -> list[str]:
-    out = []
-    bodies = [n.body for n in model.nodes() if isinstance(n, m.Action)] + [model.environment]
-    for body in bodies:
-        for s in _stmts(body):
-            if isinstance(s, m.MonitorStmt) and s.monitor not in out:
-                out.append(s.monitor)
-    return out
+    return model.monitors_used()
 
 
 def grid_view(model: m.Model) -> dict | None:

@@ -98,20 +98,7 @@ def _nodes(model, st: _State) -> list[NodeRun]:
 
 def statement_order(model) -> dict[str, int]:
     """Statement id -> position in the model (actions in tree order, then the environment)."""
-    order: dict[str, int] = {}
-
-    def body(stmts):
-        for s in stmts:
-            order[s.id] = len(order)
-            if isinstance(s, If):
-                body(s.then)
-                body(s.other)
-
-    for n in walk(model.root):
-        if isinstance(n, Action):
-            body(n.body)
-    body(model.environment)
-    return order
+    return {s.id: i for i, s in enumerate(model.statements())}
 
 
 def _writes(st: _State, order: dict) -> list[Write]:

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Design-time benchmark: the drone models of every grid through btm-verify and NuSMV.
+
+    python scripts/bench_design_time.py                       # all 18 grids, defaults below
+    python scripts/bench_design_time.py --only 10 --only 15   # some sizes
+    python scripts/bench_design_time.py --family sparse --specs safety,liveness_ctl --timeout 600
+    python scripts/bench_design_time.py --only 10 --baseline  # also the hand-written .smv
+
+For each grid: generate the .bt (scripts/gen_drone.py), build the .smv in
+process (load + monitors + lowering + emit: "build s"), then run NuSMV once
+per spec in batch mode. Reported per run: NuSMV's own elapsed time for `go`
+(building the BDD model) and for the check (both read from NuSMV's `time`
+command, so the BDD clean-up at `quit` is excluded), the whole wall time, the
+peak resident memory of the NuSMV process (from wait4's rusage), and the .smv
+size. `liveness` (LTL) is checked up to --ltl-max, `liveness_ctl` (the same
+property as CTL AG AF) up to --live-max; bigger grids are skipped, not failed.
+
+Writes bench_results/design_time.csv and bench_results/design_time.png.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "scripts"))
+sys.path.insert(0, str(ROOT / "src"))
+
+import gen_drone  # noqa: E402
+
+OUT = ROOT / "bench_results"
+FIELDS = ["grid", "family", "n", "spec", "source", "verdict", "build_s", "go_s", "check_s", "wall_s",
+          "peak_mb", "smv_kb", "note"]
+
+
+def build_smv(bt_path: Path) -> tuple[str, float]:
+    """The .smv text of a .bt file through the pipeline, and the seconds it took."""
+    from btm_verify.dsl import load
+    from btm_verify.ir.lower import lower
+    from btm_verify.monitors.build import build_monitor
+    from btm_verify.smv.emit import render
+
+    t = time.perf_counter()
+    model = load(bt_path)
+    monitors = {name: build_monitor(decl) for name, decl in model.monitors.items()}
+    text = render(lower(model, monitors))
+    return text, time.perf_counter() - t
+
+
+ELAPSE = re.compile(r"elapse: ([\d.]+) seconds")
+VERDICT = re.compile(r"^-- (?:specification|invariant) .* is (true|false)\s*$", re.M)
+
+
+def run_nusmv(nusmv: str, smv_path: Path, spec: str, kind: str, timeout: float) -> dict:
+    check = {"invariant": "check_invar", "ltl": "check_ltlspec", "ctl": "check_ctlspec"}[kind]
+    script = smv_path.with_suffix(f".{spec}.cmd")
+    script.write_text(f"set on_failure_script_quits 1\ntime\ngo\ntime\n{check} -P {spec}\ntime\nquit\n")
+    t = time.perf_counter()
+    proc = subprocess.Popen([nusmv, "-source", str(script), str(smv_path)], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    timer = _Timer(proc, timeout)
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    proc.returncode = status
+    timer.cancel()
+    wall = time.perf_counter() - t
+    row = {"wall_s": round(wall, 2), "peak_mb": round(usage.ru_maxrss / 1024), "note": ""}
+    if timer.fired:
+        return {**row, "verdict": "timeout", "note": f"killed after {timeout:.0f} s"}
+    times = [float(x) for x in ELAPSE.findall(out)]
+    verdicts = VERDICT.findall(out)
+    if not verdicts:
+        last = [line for line in out.splitlines() if line.strip() and not line.startswith("***")][-3:]
+        return {**row, "verdict": "error", "note": " | ".join(last)[:200]}
+    row["verdict"] = "holds" if verdicts[0] == "true" else "violated"
+    if len(times) >= 3:
+        row["go_s"], row["check_s"] = round(times[1], 2), round(times[2], 2)
+    return row
+
+
+class _Timer:
+    """Kills the process group of `proc` after `timeout` seconds."""
+
+    def __init__(self, proc, timeout):
+        import threading
+
+        self.fired = False
+
+        def kill():
+            self.fired = True
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+        self._t = threading.Timer(timeout, kill)
+        self._t.daemon = True
+        self._t.start()
+
+    def cancel(self):
+        self._t.cancel()
+
+
+def find_nusmv(explicit: str | None) -> str:
+    if explicit:
+        return explicit
+    from btm_verify.engines import find_engine
+
+    return str(find_engine("nusmv").path)
+
+
+def plot(rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_t, ax_m) = plt.subplots(1, 2, figsize=(12, 4.5))
+    series = sorted({(r["family"], r["spec"], r["source"]) for r in rows})
+    for fam, spec, src in series:
+        pts = sorted((r["n"], r) for r in rows if (r["family"], r["spec"], r["source"]) == (fam, spec, src)
+                     and r["verdict"] in ("holds", "violated"))
+        if not pts:
+            continue
+        ns = [n for n, _ in pts]
+        label = f"{spec} {fam}" + ("" if src == "btm-verify" else f" ({src})")
+        style = "-o" if src == "btm-verify" else "--x"
+        ax_t.plot(ns, [float(r["wall_s"]) for _, r in pts], style, label=label)
+        ax_m.plot(ns, [float(r["peak_mb"]) for _, r in pts], style, label=label)
+    ax_t.set_yscale("log")
+    ax_t.set_xlabel("grid size N (N x N)")
+    ax_t.set_ylabel("NuSMV wall seconds (log)")
+    ax_t.axhline(60, color="grey", lw=0.8, ls=":")
+    ax_m.set_xlabel("grid size N (N x N)")
+    ax_m.set_ylabel("peak memory MB")
+    ax_m.axhline(2048, color="grey", lw=0.8, ls=":")
+    ax_t.legend(fontsize=7)
+    ax_t.set_title("design-time check, NuSMV 2.5.4")
+    ax_m.set_title("peak resident memory")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", type=int, action="append", metavar="N", help="only N x N grids (repeatable)")
+    ap.add_argument("--family", choices=["dense", "sparse"], action="append", help="only this family")
+    ap.add_argument("--specs", default="safety,liveness_ctl,liveness", help="comma-separated spec names")
+    ap.add_argument("--live-max", type=int, default=25, help="largest N for liveness_ctl (default 25)")
+    ap.add_argument("--ltl-max", type=int, default=10, help="largest N for the LTL liveness (default 10)")
+    ap.add_argument("--timeout", type=float, default=600, help="seconds per NuSMV run (default 600)")
+    ap.add_argument("--engine", help="NuSMV binary (default: the one `btm-verify engine install` built)")
+    ap.add_argument("--baseline", action="store_true",
+                    help="also run the hand-written .smv of gen_drone.reference_smv (same system)")
+    ap.add_argument("--out", type=Path, default=OUT, help="output folder (default bench_results/)")
+    args = ap.parse_args(argv)
+    nusmv = find_nusmv(args.engine)
+    args.out.mkdir(parents=True, exist_ok=True)
+    kinds = {"safety": "invariant", "liveness": "ltl", "liveness_ctl": "ctl"}
+    specs = [s for s in args.specs.split(",") if s]
+    rows: list[dict] = []
+    csv_path, png_path = args.out / "design_time.csv", args.out / "design_time.png"
+    print(f"{'grid':22} {'spec':13} {'source':10} {'verdict':8} {'build':>7} {'go':>7} {'check':>8} "
+          f"{'wall':>8} {'peak MB':>8} {'smv KB':>7}")
+    with tempfile.TemporaryDirectory(prefix="bench-drone-") as tmp:
+        tmp = Path(tmp)
+        for grid in gen_drone.paper_grids(args.only):
+            if args.family and grid.family not in args.family:
+                continue
+            bt = gen_drone.write_model(grid, tmp)
+            smv_text, build_s = build_smv(bt)
+            sources = [("btm-verify", smv_text, build_s)]
+            if args.baseline:
+                t = time.perf_counter()
+                ref = gen_drone.reference_smv(grid, policy_as="invar", choice_as="var")
+                sources.append(("hand", ref, time.perf_counter() - t))
+            for spec in specs:
+                limit = {"liveness": args.ltl_max, "liveness_ctl": args.live_max}.get(spec)
+                if limit is not None and grid.n > limit:
+                    continue
+                for source, text, bsec in sources:
+                    kind, name = kinds[spec], spec
+                    if source == "hand" and spec == "liveness_ctl":
+                        text, name = text.replace("LTLSPEC NAME liveness := G F", "CTLSPEC NAME liveness := AG AF"), "liveness"
+                    smv = tmp / f"{grid.name}.{source}.{spec}.smv"
+                    smv.write_text(text)
+                    res = run_nusmv(nusmv, smv, name, kind, args.timeout)
+                    row = {"grid": grid.name, "family": grid.family, "n": grid.n, "spec": spec, "source": source,
+                           "build_s": round(bsec, 2), "smv_kb": round(len(text) / 1024), "go_s": "", "check_s": "",
+                           **res}
+                    rows.append(row)
+                    print(f"{row['grid']:22} {spec:13} {source:10} {row['verdict']:8} {row['build_s']:>7} "
+                          f"{row['go_s']:>7} {row['check_s']:>8} {row['wall_s']:>8} {row['peak_mb']:>8} "
+                          f"{row['smv_kb']:>7} {row['note']}", flush=True)
+                    with csv_path.open("w", newline="") as fh:  # rewritten after every run
+                        w = csv.DictWriter(fh, FIELDS)
+                        w.writeheader()
+                        w.writerows(rows)
+    if rows:
+        plot(rows, png_path)
+        print(f"wrote {csv_path.relative_to(ROOT) if csv_path.is_relative_to(ROOT) else csv_path} and {png_path.name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
