@@ -278,7 +278,7 @@ def our_model(key: str) -> tuple[Path, str]:
         return p, str(p.relative_to(ROOT))
     out = OUT / "models"
     p = out / p.name
-    if not p.exists():
+    if not p.exists() or p.stat().st_mtime < (ROOT / "scripts" / "gen_drone.py").stat().st_mtime:
         log(f"[{key}] models/{p.name} missing: scripts/gen_drone.py --only {n} --out {out}")
         subprocess.run([sys.executable, str(ROOT / "scripts" / "gen_drone.py"), "--only", str(n),
                         "--out", str(out)], check=True, capture_output=True)
@@ -314,32 +314,113 @@ def check_command(spec: str, prop: str | None) -> str:
     return f"{cmd} -P {prop}" if prop else cmd
 
 
+# Peak RSS: ru_maxrss survives execve, so a child forked straight from this Python
+# process would report at least this process's own RSS (14-50 MB here). Every
+# measured program is therefore started by a tiny launcher that forks it and
+# reports its rusage: GNU time (/usr/bin/time, about 1.5 MB itself) or, where
+# that is missing, a minimal Python launcher (about 9 MB floor).
+RU_TAG = "BENCH-RUSAGE"
+LAUNCHER = """
+import os, sys
+out, argv = sys.argv[1], sys.argv[2:]
+pid = os.fork()
+if pid == 0:
+    try:
+        os.execvp(argv[0], argv)
+    finally:
+        os._exit(127)
+_, st, ru = os.wait4(pid, 0)
+with open(out, "w") as f:
+    f.write("%s %d %.2f %.2f\\n" % ("BENCH-RUSAGE", ru.ru_maxrss, ru.ru_utime, ru.ru_stime))
+code = os.waitstatus_to_exitcode(st)
+sys.exit(code if code >= 0 else 128 - code)
+"""
+
+
+class Measured:
+    """A program run under the launcher, in its own session; `kill()` kills the
+    measured program (not the launcher, which then reports its rusage)."""
+
+    def __init__(self, argv: list[str], tmp: Path, **popen):
+        self.ru_file = tmp / "rusage.txt"
+        gnu_time = Path("/usr/bin/time")
+        if gnu_time.exists():
+            pre = [str(gnu_time), "-f", f"{RU_TAG} %M %U %S", "-o", str(self.ru_file)]
+        else:
+            pre = [sys.executable, "-I", "-S", "-c", LAUNCHER, str(self.ru_file)]
+        self.t0 = time.monotonic()
+        self.proc = subprocess.Popen(pre + argv, start_new_session=True, stdin=subprocess.DEVNULL, **popen)
+
+    def _children(self) -> list[int]:
+        pid = self.proc.pid
+        try:
+            return [int(x) for x in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+        except OSError:
+            kids = []
+            for st in Path("/proc").glob("[0-9]*/stat"):
+                try:
+                    if int(st.read_text().rsplit(")", 1)[1].split()[1]) == pid:
+                        kids.append(int(st.parent.name))
+                except (OSError, IndexError, ValueError):
+                    pass
+            return kids
+
+    def kill(self) -> None:
+        if self.proc.poll() is not None:
+            return
+        for c in self._children():
+            try:
+                os.kill(c, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+    def finish(self) -> tuple[int, float, float, float]:
+        """Wait for the launcher; (exit code, wall s, cpu s, peak RSS MiB) of the program."""
+        try:
+            self.proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            pass
+        wall = time.monotonic() - self.t0
+        try:  # whatever is left in the session (the launcher itself, stragglers)
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+        self.proc.wait()
+        cpu = rss = float("nan")
+        try:
+            for ln in self.ru_file.read_text().splitlines():
+                if ln.startswith(RU_TAG):
+                    kb, u, s = ln.split()[1:4]
+                    cpu, rss = float(u) + float(s), int(kb) / 1024
+        except OSError:
+            pass
+        return self.proc.returncode, wall, round(cpu, 2), round(rss, 1)
+
+
 def run_nusmv(nusmv: Path, smv: Path, spec: str, prop: str | None, timeout: float) -> Run:
     """One NuSMV process: go, then one check; wall/CPU/peak RSS of that process."""
-    with tempfile.TemporaryDirectory(prefix="bench-bv-") as tmp:
-        script = Path(tmp) / "check.cmd"
+    with tempfile.TemporaryDirectory(prefix="bench-bv-") as tmpdir:
+        tmp = Path(tmpdir)
+        script = tmp / "check.cmd"
         script.write_text("\n".join(["set on_failure_script_quits 1", f"echo {MARK} build", "go",
                                      f"echo {MARK} check", check_command(spec, prop),
                                      f"echo {MARK} done", "quit", ""]))
         argv = [str(nusmv), "-source", str(script), str(smv)]
         if shutil.which("stdbuf"):
             argv = [shutil.which("stdbuf"), "-oL", "-eL"] + argv
-        t0 = time.monotonic()
-        proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, start_new_session=True,
-                                env=dict(os.environ, TERM="dumb"))
+        m = Measured(argv, tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                     env=dict(os.environ, TERM="dumb"))
         marks: dict[str, float] = {}
         lines: list[str] = []
         done = threading.Event()
 
         def reader():
-            for raw in iter(proc.stdout.readline, b""):
+            for raw in iter(m.proc.stdout.readline, b""):
                 ln = raw.decode("utf-8", "replace").rstrip("\r\n")
                 if MARK in ln:
                     tag = ln.split(MARK, 1)[1].strip()
                     marks[tag] = time.monotonic()
                     if tag == "done":
-                        done.set()
                         break
                 else:
                     lines.append(ln)
@@ -349,15 +430,12 @@ def run_nusmv(nusmv: Path, smv: Path, spec: str, prop: str | None, timeout: floa
         th.start()
         finished = done.wait(timeout)
         t_end = time.monotonic()
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        _, status, ru = os.wait4(proc.pid, 0)
-        proc.returncode = status
+        m.kill()  # the verdict is read (or time is up): no need to wait for NuSMV's cleanup
+        _, _, cpu, rss = m.finish()
         th.join(timeout=5)
-        proc.stdout.close()
-    r = Run(cpu_s=round(ru.ru_utime + ru.ru_stime, 2), rss_mb=round(ru.ru_maxrss / 1024, 1))
+        m.proc.stdout.close()
+    r = Run(cpu_s=cpu, rss_mb=rss)
+    t0 = m.t0
     if "build" in marks and "check" in marks:
         r.build_s = round(marks["check"] - marks["build"], 2)
     if not finished:
@@ -388,32 +466,26 @@ def run_cli(bt: Path, spec: str, timeout: float, emit: Path) -> Run:
     emit.parent.mkdir(parents=True, exist_ok=True)
     if emit.exists():
         emit.unlink()
-    with tempfile.TemporaryDirectory(prefix="bench-bv-") as tmp:
-        js = Path(tmp) / "out.json"
+    with tempfile.TemporaryDirectory(prefix="bench-bv-") as tmpdir:
+        tmp = Path(tmpdir)
+        js = tmp / "out.json"
         argv = [str(BTMV), "check", str(bt), "--spec", spec, "--json", str(js), "--quiet",
                 "--engine", "nusmv", "--timeout", f"{timeout:g}", "--emit-smv", str(emit)]
-        t0 = time.monotonic()
-        proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, start_new_session=True)
-        out_chunks: list[bytes] = []
-        th = threading.Thread(target=lambda: out_chunks.append(proc.stdout.read() + proc.stderr.read()),
-                              daemon=True)
+        m = Measured(argv, tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        chunks: list[bytes] = []
+        th = threading.Thread(target=lambda: chunks.append(m.proc.stdout.read()), daemon=True)
         th.start()
-        # the CLI's timeout is per step (build, check): allow both, plus start-up
+        # the CLI's own --timeout is per step (build, check): allow both, plus start-up
         th.join(2 * timeout + 60)
         if th.is_alive():
-            os.killpg(proc.pid, signal.SIGKILL)
-        _, status, ru = os.wait4(proc.pid, 0)
-        proc.returncode = status
-        wall = time.monotonic() - t0
+            m.kill()
+        rc, wall, cpu, rss = m.finish()
         th.join(timeout=5)
-        text = b"".join(out_chunks).decode("utf-8", "replace")
-        rc = os.waitstatus_to_exitcode(status)
-        r = Run(seconds=round(wall, 2), cpu_s=round(ru.ru_utime + ru.ru_stime, 2),
-                rss_mb=round(ru.ru_maxrss / 1024, 1))
+        text = b"".join(chunks).decode("utf-8", "replace")
+        r = Run(seconds=round(wall, 2), cpu_s=cpu, rss_mb=rss)
         verdict = _json_verdict(js, spec) if js.exists() else None
-    m = re.search(r"model built in ([0-9.]+) s", text)
-    r.extra["build_s"] = float(m.group(1)) if m else None
+    mb = re.search(r"model built in ([0-9.]+) s", text)
+    r.extra["build_s"] = float(mb.group(1)) if mb else None
     if verdict in ("holds", "violated"):
         r.verdict = verdict
     elif "timeout" in text.lower():

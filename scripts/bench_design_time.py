@@ -63,8 +63,12 @@ def run_nusmv(nusmv: str, smv_path: Path, spec: str, kind: str, timeout: float) 
     check = {"invariant": "check_invar", "ltl": "check_ltlspec", "ctl": "check_ctlspec"}[kind]
     script = smv_path.with_suffix(f".{spec}.cmd")
     script.write_text(f"set on_failure_script_quits 1\ntime\ngo\ntime\n{check} -P {spec}\ntime\nquit\n")
+    # peak memory: /usr/bin/time's %M when present (wait4's rusage would also count the
+    # forked Python before exec), else wait4
+    rss_file = smv_path.with_suffix(f".{spec}.rss")
+    timer_cmd = ["/usr/bin/time", "-f", "%M", "-o", str(rss_file)] if Path("/usr/bin/time").exists() else []
     t = time.perf_counter()
-    proc = subprocess.Popen([nusmv, "-source", str(script), str(smv_path)], stdin=subprocess.DEVNULL,
+    proc = subprocess.Popen([*timer_cmd, nusmv, "-source", str(script), str(smv_path)], stdin=subprocess.DEVNULL,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     timer = _Timer(proc, timeout)
@@ -73,7 +77,11 @@ def run_nusmv(nusmv: str, smv_path: Path, spec: str, kind: str, timeout: float) 
     proc.returncode = status
     timer.cancel()
     wall = time.perf_counter() - t
-    row = {"wall_s": round(wall, 2), "peak_mb": round(usage.ru_maxrss / 1024), "note": ""}
+    peak_kb = usage.ru_maxrss
+    if timer_cmd and rss_file.exists():
+        found = re.findall(r"^(\d+)\s*$", rss_file.read_text(), re.M)
+        peak_kb = int(found[-1]) if found else peak_kb
+    row = {"wall_s": round(wall, 2), "peak_mb": round(peak_kb / 1024), "note": ""}
     if timer.fired:
         return {**row, "verdict": "timeout", "note": f"killed after {timeout:.0f} s"}
     times = [float(x) for x in ELAPSE.findall(out)]

@@ -58,14 +58,15 @@ class Lowered:
     smv: str
 
 
-def lower_model(args) -> Lowered:
-    """Load, drop monitors, build automata, lower to the IR and render the .smv."""
+def lower_model(args, options=None) -> Lowered:
+    """Load, drop monitors, build automata, lower to the IR (`options`: ir.lower.LowerOptions)
+    and render the .smv."""
     from .ir.lower import lower
     from .smv.emit import render
 
     model = load_model(args)
     monitors = build_monitors(model, args)
-    ts = lower(model, monitors)
+    ts = lower(model, monitors, options)
     return Lowered(model, monitors, ts, render(ts))
 
 

@@ -9,6 +9,7 @@ holds, 1 if one is violated, 2 on any error (also when a verdict is unknown).
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 import tempfile
 import time
 from pathlib import Path
@@ -17,6 +18,7 @@ from rich.table import Table
 
 from .. import terminal
 from ..errors import BtmError, EngineError
+from ..ir.lower import LowerOptions
 from ..pipeline import add_model_arguments, lower_model, output_path
 from ..traces.render import render
 
@@ -50,7 +52,8 @@ def run(args) -> int:
     console, err = terminal.console(), terminal.console(stderr=True)
     started = time.monotonic()
     with err.status(Elapsed("building the model")):
-        lowered = lower_model(args)
+        # G F p as AG AF p needs a CTL-capable method; BMC and IC3 keep the LTL form
+        lowered = lower_model(args, LowerOptions(gf_as_ctl=args.method in ("auto", "bdd")))
         model, monitors, ts, smv_text = lowered.model, lowered.monitors, lowered.ts, lowered.smv
         specs = select_specs(model, args.spec)
     from ..engines import Property, find_engine
@@ -59,7 +62,9 @@ def run(args) -> int:
     if args.emit_smv:
         out = output_path(args.emit_smv, [args.file] + ([args.json] if args.json else []))
         out.write_text(smv_text)
-    properties = [Property(s.name, s.kind) for s in specs]
+    smv_props = {p.spec: p for p in ts.specs}  # the SMV property of each spec (names may differ)
+    properties = [Property(smv_props[s.name].name, smv_props[s.name].kind) for s in specs]
+    spec_of = {smv_props[s.name].name: s for s in specs}
     bound = args.bound if args.bound is not None else (20 if args.method == "bmc" else None)
     build_seconds = time.monotonic() - started
 
@@ -73,6 +78,9 @@ def run(args) -> int:
 
     reports = []
     for res in results:
+        spec = spec_of[res.name]
+        how = f"{res.method}, as {res.kind.upper()}" if res.kind != spec.kind else res.method
+        res = replace(res, name=spec.name, kind=spec.kind, method=how)
         trace = None
         if res.verdict == "violated" and res.trace is not None:
             trace = tick_trace(model, ts, res, without_monitors=args.without_monitor)

@@ -48,6 +48,7 @@ class LowerOptions:
     pin_unused_choices: bool = True  # INVAR: a choice whose statement does not run takes its first value
     materialize_size: int | None = 40  # a define this big read twice or more: VAR + INVAR (None: never)
     permute_sets: bool = True  # try several coordinate orders for tuple sets
+    gf_as_ctl: bool = True  # LTL `G F p` (p without temporal operators) is checked as CTL `AG AF p`
 
 
 def lower(model: M.Model, monitors: dict, options: LowerOptions | None = None) -> TransitionSystem:
@@ -882,6 +883,15 @@ class _Lowerer:
             used.add(name)
             if spec.kind == "invariant":
                 e = self.expr(spec.expr, env, spec=True)
+            elif spec.kind == "ltl" and self.opts.gf_as_ctl and _is_gf(spec.formula):
+                # A G F p ≡ AG AF p on a total transition relation (every state of
+                # ours has a successor); NuSMV's CTL fixpoint is far cheaper than
+                # its LTL tableau, and the counterexample is still a lasso.
+                p = self.formula(spec.formula.arg.arg, env)
+                self.ts.specs.append(Property(name, "ctl", Temporal("AG", (Temporal("AF", (p,)),)),
+                                              comment=f"{spec.name} (LTL G F p checked as AG AF p)",
+                                              spec=spec.name))
+                continue
             elif spec.kind in ("ltl", "ctl"):
                 e = self.formula(spec.formula, env)
             else:
@@ -926,6 +936,12 @@ class _Lowerer:
 
 _BIN = {"+": "add", "-": "sub", "*": "mul", "div": "div", "mod": "mod", "==": "eq", "!=": "ne", "<": "lt",
         "<=": "le", ">": "gt", ">=": "ge", "and": "and", "or": "or", "implies": "implies", "iff": "iff"}
+
+
+def _is_gf(f) -> bool:
+    """f is G F p with p free of temporal operators."""
+    return (isinstance(f, L.UnOp) and f.op == "G" and isinstance(f.arg, L.UnOp) and f.arg.op == "F"
+            and not L.is_temporal(f.arg.arg))
 
 
 def _reads_instance(e) -> bool:
