@@ -10,6 +10,8 @@ Operators are normalised while building the AST: `!`→not, `&&`→and, `||`→o
 """
 from __future__ import annotations
 
+import re
+
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -355,6 +357,11 @@ class ModelAst:
 # --------------------------------------------------------------------------- the parser
 
 _OPS = {"!": "not", "&&": "and", "||": "or", "->": "implies", "<->": "iff", "[]": "G", "<>": "F", "V": "R"}
+
+
+_NUMSET_TOKEN = re.compile(
+    r"(?P<range>-?[0-9]+\.\.-?[0-9]+)|(?P<num>-?[0-9]+)|(?P<open>\()|(?P<close>\))|(?P<comma>,)"
+    r"|(?P<ws>\s+)|(?P<bad>.)")
 
 
 @lru_cache(maxsize=1)
@@ -729,6 +736,53 @@ class _ToAst(Transformer):
     @v_args(meta=True)
     def set_lit(self, meta, ch):
         return SetE([c for c in ch if c is not None], self._loc(meta))
+
+    def num_set(self, ch):
+        """`{(0..1, 1), (0, 3), 7}`: integers, ranges and flat tuples of them, read
+        with one regular expression instead of the grammar (about 50x faster)."""
+        tok = ch[0]
+        text = str(tok)
+
+        line, line_start = tok.line, -tok.column  # offset in `text` where the current line starts, minus 1
+
+        def loc(k):
+            return self.where(line, k - line_start)
+
+        items, tuple_items, tuple_loc, expect_item = [], None, None, True
+        for m in _NUMSET_TOKEN.finditer(text, 1, len(text) - 1):
+            kind, k = m.lastgroup, m.start()
+            if kind == "ws":
+                nl = m.group().rfind("\n")
+                if nl >= 0:
+                    line += m.group().count("\n")
+                    line_start = k + nl
+                continue
+            if kind == "bad" or expect_item != (kind in ("num", "range", "open")):
+                raise BtmError(f"syntax error in the set: unexpected {m.group()!r}", loc(k),
+                               "write a set as {1, 2..4, (5, 0..3)}")
+            if kind == "open":
+                if tuple_items is not None:
+                    raise BtmError("syntax error in the set: nested tuple", loc(k))
+                tuple_items, tuple_loc = [], loc(k)
+                continue  # still expecting an item
+            if kind in ("num", "range"):
+                if kind == "num":
+                    item = Num(int(m.group()), loc(k))
+                else:
+                    lo, hi = m.group().split("..")
+                    item = RangeE(Num(int(lo), loc(k)), Num(int(hi), loc(k)), loc(k))
+                (items if tuple_items is None else tuple_items).append(item)
+                expect_item = False
+            elif kind == "close":
+                if tuple_items is None or len(tuple_items) < 2:
+                    raise BtmError("syntax error in the set: a tuple needs two or more items", loc(k))
+                items.append(TupleE(tuple_items, tuple_loc))
+                tuple_items = None
+            elif kind == "comma":
+                expect_item = True
+        if tuple_items is not None:
+            raise BtmError("syntax error in the set: unclosed '('", tuple_loc)
+        return SetE(items, self._loc(tok))
 
     @v_args(meta=True)
     def range(self, meta, ch):

@@ -1,0 +1,48 @@
+"""Integer set literals take a fast path (one token, a regular-expression reader);
+they must mean exactly what the grammar's general set syntax means."""
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from btm_verify.dsl import loads
+from btm_verify.errors import BtmError
+
+TEMPLATE = """model m
+const ZERO = 0
+const S = {set}
+blackboard {{ x: -5..9 = 0  y: -5..9 = 0 }}
+action a {{ x := min(x + 1, 9); return success }}
+tree a
+spec s = invariant not ((x, y) in S)
+"""
+
+
+def members(text: str) -> frozenset:
+    return loads(TEMPLATE.format(set=text)).specs["s"].expr.arg.members
+
+
+def random_set(rng: random.Random) -> list[str]:
+    def item():
+        lo = rng.randint(-5, 9)
+        return str(lo) if rng.random() < 0.5 else f"{lo}..{rng.randint(lo, 9)}"
+    return [f"({item()}, {item()})" for _ in range(rng.randint(1, 12))]
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_fast_path_means_what_the_grammar_means(seed):
+    items = random_set(random.Random(seed))
+    fast = "{" + ",\n  ".join(items) + "}"
+    slow = "{(ZERO + 0, ZERO), " + ", ".join(items) + "}"  # a name forces the general grammar
+    assert members(fast) | {(0, 0)} == members(slow)
+
+
+@pytest.mark.parametrize("bad, col, what", [
+    ("{(1, 2}", 12, "unclosed"), ("{(1, 2),, (3, 4)}", 19, "unexpected ','"),
+    ("{(1)}", 14, "two or more"), ("{(1, 2) (3, 4)}", 19, "unexpected '('"),
+])
+def test_fast_path_errors_have_locations(bad, col, what):
+    with pytest.raises(BtmError) as err:
+        members(bad)
+    assert err.value.loc.line == 3 and err.value.loc.col == col and what in err.value.message
