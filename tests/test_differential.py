@@ -30,8 +30,9 @@ def test_nusmv_agrees_with_interpreter(seed, encoding, nusmv, tmp_path):
     ts = lower(model, monitors)
     smv = tmp_path / "m.smv"
     smv.write_text(render(ts))
-    props = [Property(s.name, s.kind) for s in model.specs.values()]
-    results = {r.name: r for r in nusmv.check(smv, props)}
+    props = [Property(p.name, p.kind) for p in ts.specs]  # G F p specs are checked as AG AF p
+    by_name = {r.name: r for r in nusmv.check(smv, props)}
+    results = {p.spec: by_name[p.name] for p in ts.specs}
     interp = Interpreter(model, monitors)
     for spec in model.specs.values():
         if spec.kind == "invariant":
