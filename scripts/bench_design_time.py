@@ -38,11 +38,11 @@ import gen_drone  # noqa: E402
 
 OUT = ROOT / "bench_results"
 FIELDS = ["grid", "family", "n", "spec", "source", "verdict", "build_s", "go_s", "check_s", "wall_s",
-          "peak_mb", "smv_kb", "note"]
+          "peak_mb", "smv_kb", "load", "note"]
 
 
-def build_smv(bt_path: Path) -> tuple[str, float]:
-    """The .smv text of a .bt file through the pipeline, and the seconds it took."""
+def build_smv(bt_path: Path) -> tuple[str, float, dict]:
+    """The .smv text of a .bt file through the pipeline, the seconds it took, and spec name -> SMV kind."""
     from btm_verify.dsl import load
     from btm_verify.ir.lower import lower
     from btm_verify.monitors.build import build_monitor
@@ -51,8 +51,10 @@ def build_smv(bt_path: Path) -> tuple[str, float]:
     t = time.perf_counter()
     model = load(bt_path)
     monitors = {name: build_monitor(decl) for name, decl in model.monitors.items()}
-    text = render(lower(model, monitors))
-    return text, time.perf_counter() - t
+    ts = lower(model, monitors)
+    text = render(ts)
+    # the lowering may check an LTL spec as CTL (G F p as AG AF p): take the kind it emitted
+    return text, time.perf_counter() - t, dict(ts.properties)
 
 
 ELAPSE = re.compile(r"elapse: ([\d.]+) seconds")
@@ -185,7 +187,7 @@ def main(argv=None) -> int:
             if args.family and grid.family not in args.family:
                 continue
             bt = gen_drone.write_model(grid, tmp)
-            smv_text, build_s = build_smv(bt)
+            smv_text, build_s, emitted_kinds = build_smv(bt)
             sources = [("btm-verify", smv_text, build_s)]
             if args.baseline:
                 t = time.perf_counter()
@@ -196,7 +198,7 @@ def main(argv=None) -> int:
                 if limit is not None and grid.n > limit:
                     continue
                 for source, text, bsec in sources:
-                    kind, name = kinds[spec], spec
+                    kind, name = (emitted_kinds.get(spec, kinds[spec]) if source == "btm-verify" else kinds[spec]), spec
                     if source == "hand" and spec == "liveness_ctl":
                         text, name = text.replace("LTLSPEC NAME liveness := G F", "CTLSPEC NAME liveness := AG AF"), "liveness"
                     smv = tmp / f"{grid.name}.{source}.{spec}.smv"
@@ -204,11 +206,11 @@ def main(argv=None) -> int:
                     res = run_nusmv(nusmv, smv, name, kind, args.timeout)
                     row = {"grid": grid.name, "family": grid.family, "n": grid.n, "spec": spec, "source": source,
                            "build_s": round(bsec, 2), "smv_kb": round(len(text) / 1024), "go_s": "", "check_s": "",
-                           **res}
+                           "load": Path("/proc/loadavg").read_text().split()[0], **res}
                     rows.append(row)
                     print(f"{row['grid']:22} {spec:13} {source:10} {row['verdict']:8} {row['build_s']:>7} "
                           f"{row['go_s']:>7} {row['check_s']:>8} {row['wall_s']:>8} {row['peak_mb']:>8} "
-                          f"{row['smv_kb']:>7} {row['note']}", flush=True)
+                          f"{row['smv_kb']:>7} load {row['load']} {row['note']}", flush=True)
                     with csv_path.open("w", newline="") as fh:  # rewritten after every run
                         w = csv.DictWriter(fh, FIELDS)
                         w.writeheader()

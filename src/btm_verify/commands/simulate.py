@@ -22,6 +22,8 @@ def add_arguments(p):
     p.add_argument("--ticks", type=int, default=20, metavar="N", help="number of ticks (default 20)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
     p.add_argument("--json", metavar="PATH", help="also write the trace as JSON")
+    p.add_argument("--animate", type=float, default=0.2, metavar="S",
+                   help="on a terminal, redraw the view every S seconds per tick (0: final picture only)")
     p.add_argument("--quiet", "-q", action="store_true", help="print the summary only")
     p.add_argument("--no-view", action="store_true", help="do not draw the model's view (e.g. grid)")
 
@@ -83,6 +85,23 @@ def simulate(model, monitors: dict, ticks: int, seed: int, on_tick=None) -> SimR
     return out
 
 
+def animate(console, model, states, seconds_per_tick: float):
+    """Redraw the model's view tick by tick in place (terminals only)."""
+    import time
+
+    from rich.live import Live
+
+    from .. import views
+
+    with Live(console=console, auto_refresh=False) as live:
+        for i in range(1, len(states) + 1):
+            picture = views.render(model, states[:i])
+            if picture is None:
+                return
+            live.update(picture, refresh=True)
+            time.sleep(seconds_per_tick)
+
+
 def run(args) -> int:
     from rich.table import Table
 
@@ -105,14 +124,14 @@ def run(args) -> int:
     res = simulate(model, monitors, args.ticks, args.seed, on_tick)
 
     if model.views and not args.no_view and not args.quiet:
-        try:
-            from ..views import render as view_render
-        except ImportError:
-            view_render = None
-        if view_render is not None:
-            pic = view_render(model, res.states)
-            if pic is not None:
-                console.print(pic)
+        from .. import views
+
+        if console.is_terminal and args.animate:
+            animate(console, model, res.states, args.animate)
+        else:
+            picture = views.render(model, res.states)
+            if picture is not None:
+                console.print(picture)
 
     table = Table(title=f"{model.name}: {args.ticks} ticks, seed {args.seed}", title_justify="left")
     table.add_column("what")
