@@ -155,11 +155,10 @@ def print_summary(console, engine, reports, build_seconds):
 
 
 def show_view(console, model, trace):
-    if not model.views:
-        return
+    """The model's picture of the run (e.g. the drone's grid), if it has a view."""
     from .. import views
 
-    picture = views.render(model, trace.states())
+    picture = views.render(model, trace.states(), loop_start=trace.loop_start) if model.views else None
     if picture is not None:
         console.print(picture)
 

@@ -2,11 +2,13 @@
 from __future__ import annotations
 
 import json
+import os
 
 
 from .. import terminal
 from ..errors import BtmError, Location
 from ..traces.render import render
+from .check import show_view
 from ..traces.ticktrace import FORMAT, from_dict
 
 
@@ -40,4 +42,17 @@ def run(args) -> int:
     console = terminal.console()
     for trace in traces:
         console.print(render(trace))
+        model = _model_of(trace)
+        if model is not None:
+            show_view(console, model, trace)
     return 0
+
+
+def _model_of(trace):
+    """The trace's model, for its view, if the .bt file is still there and loads."""
+    from ..dsl import load
+
+    try:
+        return load(trace.file) if os.path.isfile(trace.file) else None
+    except BtmError:
+        return None
