@@ -146,7 +146,8 @@ def print_summary(console, engine, reports, build_seconds):
         verdict = res.verdict if res.verdict != "unknown" or not res.bound else f"unknown (no cex ≤ {res.bound})"
         where = "—"
         if trace is not None:
-            where = f"{len(trace.ticks)} ticks" + (", lasso" if trace.loop_start is not None else "")
+            n = len(trace.ticks)
+            where = f"{n} tick{'s' if n != 1 else ''}" + (", lasso" if trace.loop_start is not None else "")
             where += ", confirmed" if trace.confirmed else ""
         table.add_row(res.name, res.kind, f"[{style[res.verdict]}]{verdict}[/]", res.method,
                       f"{res.seconds:.2f}", where)
