@@ -64,7 +64,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SHARED = Path("/work/shared/data")
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "data"  # ../shared/data beside the checkout
 if not SHARED.exists():
     SHARED = ROOT.parent / "shared" / "data"
 FMAS_MODELS = SHARED / "fmas_models"

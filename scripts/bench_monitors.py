@@ -10,7 +10,7 @@ over runs of the monitored loop − median of the same loop without a monitor)
 
 Monitors: from models/drone_<N>x<N>_<dense|sparse>.bt when that model exists
 (dsl.load + monitors.build.build_monitor, exactly what `btm-verify monitor`
-emits); otherwise built from ../shared/data/fmas_grids/<grid>.json with the
+emits); otherwise built from models/grids/<grid>.json with the
 same conditions written as Model expressions (column `source`).
 
     .venv/bin/python scripts/bench_monitors.py [--quick] [--grids dense_fixed_50x50 …]
@@ -41,7 +41,7 @@ from btm_verify.runtime.c_monitor import generate_c_monitor  # noqa: E402
 from btm_verify.runtime.predicates import c_ident  # noqa: E402
 from btm_verify.runtime.python_monitor import class_name, generate_python_monitor, monitor_variables  # noqa: E402
 
-GRIDS = Path("/work/shared/data/fmas_grids")
+GRIDS = Path(__file__).resolve().parent.parent / "models" / "grids"
 if not GRIDS.exists():
     GRIDS = ROOT.parent / "shared" / "data" / "fmas_grids"
 STEPS = 1000

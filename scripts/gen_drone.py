@@ -41,7 +41,7 @@ import networkx as nx
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-GRID_DIR = Path("/work/shared/data/fmas_grids")
+GRID_DIR = Path(__file__).resolve().parent.parent / "models" / "grids"  # the paper's 18 grids
 MODEL_DIR = ROOT / "models"
 
 ACTIONS = ("stay", "left", "right", "down", "up")  # policy codes 0..4

@@ -26,7 +26,7 @@ from btm_verify.dsl.model import (
 from btm_verify.ltl.buchi import Buchi
 from btm_verify.monitors.base import DfaMonitor, SubsetMonitor
 
-SHARED = Path("/work/shared/data")
+ROOT = Path(__file__).resolve().parent.parent
 GCC = shutil.which("gcc")
 
 # --------------------------------------------------------------------------- reference evaluator
@@ -264,7 +264,7 @@ def collision_monitors():
     dfa = DfaMonitor("collision", ("p0",), 2, 0,
                      ((0, (frozenset({("p0", True)}),), 0), (0, (frozenset({("p0", False)}),), 1),
                       (1, (frozenset(),), 1)), ("unknown", "unsafe"))
-    b = parse_ltl2ba_never((SHARED / "never_claims/fmas_collision_monitor.ltl2ba.never").read_text(), ("p0",))
+    b = parse_ltl2ba_never((ROOT / "tests/fixtures/never/fmas_collision_monitor.ltl2ba.never").read_text(), ("p0",))
     return dfa, SubsetMonitor("collision", ("p0",), b)
 
 
@@ -281,12 +281,12 @@ def loop_monitors():
                 d = 16 if bad else sum(1 << i for i in range(4) if (L >> (2 * i)) & 1)
             delta.append((s, (minterm(atoms, L),), d))
     dfa = DfaMonitor("loop", atoms, 17, 0, tuple(delta), tuple(["unknown"] * 16 + ["unsafe"]))
-    b = parse_ltl2ba_never((SHARED / "never_claims/fmas_loop_monitor.ltl2ba.never").read_text(), atoms)
+    b = parse_ltl2ba_never((ROOT / "tests/fixtures/never/fmas_loop_monitor.ltl2ba.never").read_text(), atoms)
     return dfa, SubsetMonitor("loop", atoms, b)
 
 
 def load_grid(name: str) -> dict:
-    return json.loads((SHARED / "fmas_grids" / f"{name}.json").read_text())
+    return json.loads((ROOT / "models" / "grids" / f"{name}.json").read_text())
 
 
 # --------------------------------------------------------------------------- gcc

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-GRID_DIR = Path("/work/shared/data/fmas_grids")
+GRID_DIR = Path(__file__).resolve().parent.parent / "models" / "grids"
 
 
 def _load_gen():
@@ -24,7 +24,6 @@ def _load_gen():
 
 
 gen = _load_gen()
-needs_grids = pytest.mark.skipif(not GRID_DIR.is_dir(), reason="the paper's grid files are not here")
 
 
 def grid(n: int, family: str):
@@ -33,10 +32,7 @@ def grid(n: int, family: str):
 
 @pytest.fixture(scope="module")
 def small_grids():
-    grids = [gen.dense_grid(10), gen.sparse_grid(12, squares=4, max_size=2, seed=3)]
-    if GRID_DIR.is_dir():
-        grids += [grid(10, "sparse")]
-    return grids
+    return [gen.dense_grid(10), gen.sparse_grid(12, squares=4, max_size=2, seed=3), grid(10, "sparse")]
 
 
 def bfs_dist(g, goal):
@@ -50,7 +46,6 @@ def bfs_dist(g, goal):
 # --------------------------------------------------------------------------- grids
 
 
-@needs_grids
 def test_paper_grids_load_all_18():
     grids = gen.paper_grids(None, GRID_DIR)
     assert len(grids) == 18
@@ -62,7 +57,6 @@ def test_paper_grids_load_all_18():
         assert g.obstacles == {tuple(c) for c in raw["obstacle_cells"]}  # all connected: nothing filled
 
 
-@needs_grids
 @pytest.mark.parametrize("n", range(10, 55, 5))
 def test_generated_dense_grid_is_the_papers(n):
     assert gen.dense_grid(n).obstacles == grid(n, "dense").obstacles
@@ -132,7 +126,7 @@ def test_policy_stays_for_obstacles_and_at_the_goal():
 
 
 def test_detour_encoding_is_exact_and_compact(small_grids):
-    more = [grid(15, "dense"), grid(15, "sparse")] if GRID_DIR.is_dir() else []
+    more = [grid(15, "dense"), grid(15, "sparse")]
     for g in small_grids + more:
         policy = gen.shortest_path_policy(g)
         sets = gen.policy_sets(g, policy)
@@ -212,8 +206,6 @@ def test_generated_models_load(tmp_path):
 @pytest.mark.parametrize("name", ["drone_10x10", "drone_10x10_dense", "drone_10x10_sparse"])
 def test_checked_in_models_are_up_to_date(name):
     path = ROOT / "models" / f"{name}.bt"
-    if not GRID_DIR.is_dir():
-        pytest.skip("the paper's grid files are not here")
     family = "sparse" if name.endswith("sparse") else "dense"
     assert path.read_text() == gen.render_model(grid(10, family), name)
 

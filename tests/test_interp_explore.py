@@ -140,7 +140,7 @@ def test_catalogue_dfa_and_subset_agree_on_verdicts():
 def test_catalogue_matches_build_monitor(kind):
     """The generator's hand-written DFAs give the verdicts of monitors.build on every word
     of length ≤ 4 (so the lead may use either in differential tests)."""
-    build = pytest.importorskip("btm_verify.monitors.build")
+    from btm_verify.monitors import build
     from randmodels import CATALOGUE, catalogue_monitor
     formula, atoms, _, _ = CATALOGUE[kind]
     decl = m.MonitorDecl(kind, formula, {p: m.Lit(True, m.BOOL) for p in atoms})

@@ -82,7 +82,7 @@ def test_render_random_models_without_error():
 def test_cli_simulate(monkeypatch, tmp_path, capsys):
     """The command end to end; the model comes from randmodels instead of a .bt file (the
     parser is not what is tested here), monitors from the real monitors.build."""
-    pytest.importorskip("btm_verify.monitors.build")
+
     import btm_verify.dsl as dsl
     case = next(c for c in map(random_case, range(100)) if c.dfa)
     monkeypatch.setattr(dsl, "load", lambda path: case.model, raising=False)

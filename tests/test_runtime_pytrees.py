@@ -18,7 +18,7 @@ from btm_verify.runtime.pytrees_build import build_package, used_monitors
 
 import runtime_support as rs
 
-interp = pytest.importorskip("btm_verify.interp")
+from btm_verify import interp
 ROOT = Path(__file__).resolve().parents[1]
 _pkg_ids = itertools.count()
 
@@ -212,7 +212,7 @@ def bt_models():
 @pytest.mark.parametrize("encoding", ["dfa", "subset"])
 def test_bt_models_match_interpreter(path, encoding, tmp_path):
     from btm_verify.dsl import load
-    build = pytest.importorskip("btm_verify.monitors.build")
+    from btm_verify.monitors import build
     model = load(path)
     monitors = {n: build.build_monitor(model.monitors[n], encoding=encoding) for n in used_monitors(model)}
     pkg = import_built(model, monitors, tmp_path)
@@ -222,7 +222,7 @@ def test_bt_models_match_interpreter(path, encoding, tmp_path):
 
 def test_generated_main_runs(tmp_path):
     from btm_verify.dsl import load
-    build = pytest.importorskip("btm_verify.monitors.build")
+    from btm_verify.monitors import build
     path = ROOT / "models" / "examples" / "design_drone.bt"
     if not path.exists():
         pytest.skip("example model missing")

@@ -12,8 +12,6 @@ import random
 
 import pytest
 
-pytest.importorskip("btm_verify.ir.lower")
-pytest.importorskip("btm_verify.smv.emit")
 
 from btm_verify.dsl import loads  # noqa: E402
 from btm_verify.engines import Property  # noqa: E402
