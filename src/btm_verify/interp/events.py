@@ -48,7 +48,7 @@ class Choice:
     stmt: str | None = None
 
 
-ChoiceMade = Choice  # the name used in docs/contracts.md
+ChoiceMade = Choice  # an alias
 
 
 @dataclass(frozen=True)

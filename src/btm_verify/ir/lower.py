@@ -1,6 +1,6 @@
 """Lowering: checked Model + monitors → TransitionSystem (one step = one tick).
 
-Rules (see docs/ir.md for the full story and an emitted example):
+Rules (the README's section on the IR has the full story and an emitted example):
 
 * Node activity and status are definitions ``act_<node>`` / ``st_<node>``
   computed from the pre-tick state, the tick's choices and earlier siblings'
