@@ -27,7 +27,7 @@ from btm_verify.ltl.buchi import Buchi
 from btm_verify.monitors.base import DfaMonitor, SubsetMonitor
 
 ROOT = Path(__file__).resolve().parent.parent
-GCC = shutil.which("gcc")
+GCC = shutil.which("gcc") or "gcc"  # build-essential, installed by scripts/test: a missing gcc fails the C tests
 
 # --------------------------------------------------------------------------- reference evaluator
 

@@ -92,6 +92,8 @@ def test_status_without_engine(capsys, monkeypatch, tmp_path):
 
 def test_install_is_idempotent(nusmv):
     if nusmv.path != install.nusmv_binary():
+        # a NuSMV on PATH or BTM_VERIFY_ENGINE wins over the cache build; the install
+        # under test is then not the engine in use (CI always uses the cache build)
         pytest.skip("NuSMV does not come from the cache build here")
     lines = []
     assert install.install(log=lines.append) == install.nusmv_binary()
@@ -131,6 +133,8 @@ def test_missing_build_tools_are_named(monkeypatch, tmp_path):
 
 def test_engine_install_cli_when_installed(nusmv):
     if nusmv.path != install.nusmv_binary():
+        # a NuSMV on PATH or BTM_VERIFY_ENGINE wins over the cache build; the install
+        # under test is then not the engine in use (CI always uses the cache build)
         pytest.skip("NuSMV does not come from the cache build here")
     out = subprocess.run([sys.executable, "-m", "btm_verify.cli", "engine", "install"],
                          capture_output=True, text=True, timeout=60)

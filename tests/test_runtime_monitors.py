@@ -21,7 +21,6 @@ from btm_verify.runtime.tables import mask_to_names, tables
 import runtime_support as rs
 
 CODE = {"safe": "S", "unsafe": "U", "unknown": "?"}
-needs_gcc = pytest.mark.skipif(rs.GCC is None, reason="gcc not installed")
 
 
 def reference_run(monitor, decl, ops):
@@ -112,7 +111,6 @@ def test_python_monitor_matches_object_on_random_monitors(encoding):
         assert python_run(mon, decl, ops) == reference_run(mon, decl, ops), f"seed {seed}"
 
 
-@needs_gcc
 @pytest.mark.parametrize("encoding", ["dfa", "subset"])
 def test_c_monitor_matches_object_on_random_monitors(encoding, tmp_path):
     for seed in range(25):
@@ -162,7 +160,6 @@ def drone_ops(r, grid, n):
     return ops
 
 
-@needs_gcc
 @pytest.mark.parametrize("grid", ["dense_fixed_10x10", "sparse_random_25x25", "dense_fixed_50x50"])
 def test_drone_monitors_python_c_object_agree(grid, tmp_path):
     g = rs.load_grid(grid)

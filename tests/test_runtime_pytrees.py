@@ -224,8 +224,6 @@ def test_generated_main_runs(tmp_path):
     from btm_verify.dsl import load
     from btm_verify.monitors import build
     path = ROOT / "models" / "examples" / "design_drone.bt"
-    if not path.exists():
-        pytest.skip("example model missing")
     model = load(path)
     monitors = {n: build.build_monitor(model.monitors[n]) for n in used_monitors(model)}
     build_package(model, monitors, tmp_path, package="drone_main_pkg")

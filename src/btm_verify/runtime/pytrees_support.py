@@ -111,7 +111,7 @@ class Leaf(py_trees.behaviour.Behaviour):
         self.ctx = ctx
 
     def run(self, ctx) -> str:  # pragma: no cover - generated subclasses override
-        raise NotImplementedError
+        raise NotImplementedError("abstract: each generated check/action class implements run()")
 
     def update(self) -> Status:
         return TO_PY[self.run(self.ctx)]
@@ -279,7 +279,7 @@ class Environment:
     `after_tick(tree, record)` are hooks (e.g. to read sensors or draw)."""
 
     def choose(self, choice: str, var: str, values: tuple, ctx):
-        raise NotImplementedError
+        raise NotImplementedError("abstract: your environment (or RandomEnvironment, GridEnvironment) chooses")
 
     def initial_value(self, var: str, values: tuple):
         return values[0]
