@@ -23,7 +23,7 @@ from ..dsl.model import MonitorDecl
 from ..errors import BtmError
 from .predicates import CExpr, c_ident, enum_macro, variables_read
 from .python_monitor import _check_atoms, _describe, monitor_variables
-from .tables import Tables, tables
+from .tables import Tables, rows_text, tables
 
 VERDICT_ENUM = """#ifndef BTM_VERDICT_DEFINED
 #define BTM_VERDICT_DEFINED
@@ -43,13 +43,8 @@ def _state_bits(n: int) -> int:
     return max(1, (max(n, 1) - 1).bit_length())
 
 
-def _array(rows, per_line=32, indent="    ") -> str:
-    out = []
-    for r in rows:
-        items = [str(x) for x in r]
-        chunks = [", ".join(items[i:i + per_line]) for i in range(0, len(items), per_line)]
-        out.append(indent + "{" + (",\n" + indent + " ").join(chunks) + "}")
-    return ",\n".join(out)
+def _array(rows, per_line=32) -> str:
+    return rows_text(rows, "{", "}", ",\n", per_line)
 
 
 def generate_c_monitor(decl: MonitorDecl, monitor, model=None, prefix: str | None = None) -> tuple[str, str]:

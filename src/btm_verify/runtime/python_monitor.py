@@ -20,7 +20,7 @@ from __future__ import annotations
 from ..dsl.model import MonitorDecl
 from ..errors import BtmError
 from .predicates import PyExpr, variables_read
-from .tables import Tables, tables
+from .tables import Tables, rows_text, tables
 
 
 def class_name(monitor_name: str) -> str:
@@ -45,12 +45,7 @@ def _check_atoms(decl: MonitorDecl, monitor):
 
 
 def _rows(rows, per_line=32, indent="    ") -> str:
-    out = []
-    for r in rows:
-        items = [str(x) for x in r]
-        chunks = [", ".join(items[i:i + per_line]) for i in range(0, len(items), per_line)]
-        out.append(indent + "(" + (",\n" + indent + " ").join(chunks) + ",),")
-    return "\n".join(out)
+    return rows_text(rows, "(", ",),", "\n", per_line, indent)
 
 
 def generate_python_monitor(decl: MonitorDecl, monitor, model=None, cls: str | None = None,

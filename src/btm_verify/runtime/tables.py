@@ -125,3 +125,14 @@ def mask_to_names(t: Tables, mask: int) -> frozenset:
 
 def names_to_mask(t: Tables, names) -> int:
     return sum(1 << t.state_names.index(n) for n in names)
+
+
+def rows_text(rows, open_: str, close: str, joiner: str, per_line: int = 32, indent: str = "    ") -> str:
+    """A table's rows as source text, `per_line` items a line: C `{…}` rows
+    joined by ",\n", Python `(…,),` rows joined by "\n"."""
+    out = []
+    for r in rows:
+        items = [str(x) for x in r]
+        chunks = [", ".join(items[i:i + per_line]) for i in range(0, len(items), per_line)]
+        out.append(indent + open_ + (",\n" + indent + " ").join(chunks) + close)
+    return joiner.join(out)
