@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 
-from ..dsl.model import Action, Expr, If, MonitorStmt, NodeStatus, Spec, children, walk
+from ..dsl.model import Expr, MonitorStmt, NodeStatus, Spec, children
 from ..ltl.formula import atoms
 from .ticktrace import MonitorUse, NodeRun, Tick, TickTrace, Write
 
@@ -112,29 +112,18 @@ def _writes(st: _State, order: dict) -> list[Write]:
     return sorted(out, key=lambda w: w.order)
 
 
-def _monitor_uses(model, st: _State, ran_nodes: set, order: dict) -> list[MonitorUse]:
+def _monitor_uses(model, st: _State, order: dict) -> list[MonitorUse]:
+    """The monitor statements that ran in this tick, in statement order."""
     out, current = [], dict(st.monitor_pre)
-
-    def body(stmts, node):
-        for s in stmts:
-            if isinstance(s, If):
-                body(s.then, node)
-                body(s.other, node)
-            elif isinstance(s, MonitorStmt) and s.id in st.steps:
-                step = st.steps[s.id]
-                ran = st.ran.get(s.id, node in ran_nodes)
-                if not ran:
-                    continue
-                before = current.get(s.monitor)
-                after = step.get("after", before) if s.mode == "commit" else before
-                out.append(MonitorUse(s.monitor, s.mode, node or "environment", s.id,
-                                      _plain(before), _plain(after), step.get("verdict"), order.get(s.id, 0)))
-                current[s.monitor] = after
-
-    for n in walk(model.root):
-        if isinstance(n, Action):
-            body(n.body, n.id)
-    body(model.environment, None)
+    for s in model.statements():
+        if not (isinstance(s, MonitorStmt) and s.id in st.steps and st.ran.get(s.id)):
+            continue
+        step = st.steps[s.id]
+        before = current.get(s.monitor)
+        after = step.get("after", before) if s.mode == "commit" else before
+        out.append(MonitorUse(s.monitor, s.mode, step["node"] or "environment", s.id,
+                              _plain(before), _plain(after), step.get("verdict"), order.get(s.id, 0)))
+        current[s.monitor] = after
     return out
 
 
@@ -177,7 +166,7 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
         nodes = _nodes(model, st)
         ticks.append(Tick(i, st.values, st.choices, ticked=st.active.get(model.root.id, True),
                           nodes=nodes, writes=_writes(st, order),
-                          monitors=_monitor_uses(model, st, {r.id for r in nodes}, order)))
+                          monitors=_monitor_uses(model, st, order)))
     return TickTrace(model.name, model.file, spec.name, spec.kind, result.verdict, ticks, final,
                      final_choices=final_choices, loop_start=loop, without_monitors=list(without_monitors),
                      derived=derived)
