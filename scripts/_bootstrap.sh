@@ -10,7 +10,7 @@
 BTMV_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BTMV_VENV="$BTMV_ROOT/.venv"
 BTMV_DEB_PACKAGES=(build-essential flex bison libreadline-dev libncurses-dev libexpat1-dev
-                   unzip patch file spin lbt)
+                   unzip patch file spin lbt berkeley-abc chromium chromium-driver)
 
 btmv_log() { echo "bootstrap: $*" >&2; }
 
