@@ -1,0 +1,28 @@
+"""The manual in docs/ builds with `mkdocs build --strict` (no broken links, every page in the nav)."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_mkdocs_build_strict(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-f", str(ROOT / "mkdocs.yml"),
+         "-d", str(tmp_path / "site")],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert (tmp_path / "site" / "index.html").is_file()
+    assert (tmp_path / "site" / "python-api" / "index.html").is_file()
+
+
+def test_readme_is_a_front_door():
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 200
+    assert "DESIGN.md" not in text
+    for page in ("language", "checking-and-engines", "architecture", "python-api"):
+        assert f"docs/{page}.md" in text
+        assert (ROOT / "docs" / f"{page}.md").is_file()
