@@ -20,7 +20,7 @@ __all__ = ["load", "loads", "Model"]
 def loads(text: str, file: str = "<string>", base_dir: str | Path | None = None) -> Model:
     """Parse and check model text. Relative table/never-claim files are looked
     up in `base_dir` (default: the folder of `file`, or the current folder)."""
-    from .checker import check
+    from .check import check
     from .parser import parse
 
     if base_dir is None:

@@ -1,9 +1,10 @@
-"""Parse .bt text into a plain AST (dataclasses with locations).
+"""Parse .bt text into the plain AST of ast.py.
 
-The grammar is `bt.lark` (LALR(1), contextual lexer). The `_ToAst`
-transformer has one method per grammar rule and builds the dataclasses below;
-nothing here knows what a name means (that is checker.py's job). Syntax errors
-become `BtmError` with file:line:col and the expected tokens in words.
+The grammar is `bt.lark` (grammar.py loads it). The `_ToAst` transformer has
+one method per grammar rule and builds the AST dataclasses; nothing here knows
+what a name means (that is the checker's job, dsl/check/). Syntax errors
+become `BtmError` with file:line:col and the expected tokens in words
+(syntax_errors.py).
 
 Operators are normalised while building the AST: `!`→not, `&&`→and, `||`→or,
 `->`→implies, `<->`→iff, `[]`→G, `<>`→F, `V`→R, `AG p`→PathE('A', Unop('G', p)).
@@ -11,350 +12,19 @@ Operators are normalised while building the AST: `!`→not, `&&`→and, `||`→o
 from __future__ import annotations
 
 import re
-
-from dataclasses import dataclass, field
-from functools import lru_cache
-from pathlib import Path
-from typing import Any, Callable, Optional
+from typing import Callable
 
 import lark
-from lark import Lark, Token, Transformer, v_args
+from lark import Token, Transformer, v_args
 
 from ..errors import BtmError, Location
-
-# --------------------------------------------------------------------------- AST: expressions
-
-
-@dataclass
-class A:
-    """Base of AST nodes; every node has a `loc`."""
-
-
-@dataclass
-class Num(A):
-    value: int
-    loc: Location
-
-
-@dataclass
-class BoolLit(A):
-    value: bool
-    loc: Location
-
-
-@dataclass
-class Name(A):
-    name: str
-    loc: Location
-
-
-@dataclass
-class Call(A):
-    func: str
-    args: list
-    loc: Location
-
-
-@dataclass
-class NodeRef(A):
-    """`success(name@2)`: a node id with an instance number."""
-
-    func: str
-    ref: str
-    loc: Location
-
-
-@dataclass
-class Unop(A):
-    """op: 'not', 'neg', or a temporal 'G' 'F' 'X'."""
-
-    op: str
-    arg: A
-    loc: Location
-
-
-@dataclass
-class Binop(A):
-    """op: + - * div mod == != < <= > >= and or implies iff, temporal U R W."""
-
-    op: str
-    left: A
-    right: A
-    loc: Location
-
-
-@dataclass
-class PathE(A):
-    """CTL path quantifier 'A' | 'E' over a temporal Unop/Binop."""
-
-    quant: str
-    inner: A
-    loc: Location
-
-
-@dataclass
-class IteE(A):
-    cond: A
-    then: A
-    other: A
-    loc: Location
-
-
-@dataclass
-class CaseE(A):
-    """`case subject { items: value, ... else: other }`; subject None = guard case."""
-
-    subject: Optional[A]
-    arms: list  # list of (list of item ASTs, value AST, loc)
-    other: Optional[A]
-    loc: Location
-
-
-@dataclass
-class TupleE(A):
-    items: list
-    loc: Location
-
-
-@dataclass
-class InE(A):
-    lhs: A
-    rhs: A  # SetE | RangeE | other expression (a named set constant)
-    loc: Location
-
-
-@dataclass
-class RangeE(A):
-    lo: A
-    hi: A
-    loc: Location
-
-
-@dataclass
-class SetE(A):
-    items: list
-    loc: Location
-
-
-TEMPORAL_UNARY = {"G", "F", "X"}
-TEMPORAL_BINARY = {"U", "R", "W"}
-
-# --------------------------------------------------------------------------- AST: declarations
-
-
-@dataclass
-class BoolT(A):
-    loc: Location
-
-
-@dataclass
-class NamedT(A):
-    name: str
-    loc: Location
-
-
-@dataclass
-class RangeT(A):
-    lo: A
-    hi: A
-    loc: Location
-
-
-@dataclass
-class ModelHeader(A):
-    name: str
-    loc: Location
-
-
-@dataclass
-class ConstDecl(A):
-    name: str
-    value: A
-    loc: Location
-
-
-@dataclass
-class EnumDecl(A):
-    name: str
-    members: list  # list of (name, loc)
-    loc: Location
-
-
-@dataclass
-class VarDecl(A):
-    name: str
-    type: A
-    init: Any  # None | ('value', A) | ('any', A | None)
-    env: bool
-    loc: Location
-
-
-@dataclass
-class DefineDecl(A):
-    name: str
-    expr: A
-    loc: Location
-
-
-@dataclass
-class TableDecl(A):
-    name: str
-    params: list  # list of (name, type AST | None, loc)
-    result: A
-    rows: Optional[list]  # list of (key item AST, value AST, loc) for inline tables
-    default: Optional[A]
-    file: Optional[str]
-    file_loc: Optional[Location]
-    loc: Location
-
-
-@dataclass
-class MonitorLtl(A):
-    name: str
-    formula: A
-    loc: Location
-
-
-@dataclass
-class MonitorNever(A):
-    name: str
-    file: str
-    file_loc: Location
-    where: list  # list of (name, expr AST, loc)
-    loc: Location
-
-
-@dataclass
-class CheckDecl(A):
-    name: str
-    expr: A
-    env: bool
-    loc: Location
-
-
-@dataclass
-class ActionDecl(A):
-    name: str
-    body: list
-    loc: Location
-
-
-@dataclass
-class UpdateDecl(A):
-    body: list
-    loc: Location
-
-
-@dataclass
-class PrereqDecl(A):
-    expr: A
-    loc: Location
-
-
-@dataclass
-class SpecDecl(A):
-    name: str
-    kind: str
-    formula: A
-    loc: Location
-
-
-@dataclass
-class ViewDecl(A):
-    name: str
-    items: list  # list of (key, value AST, loc)
-    loc: Location
-
-
-@dataclass
-class TreeDecl(A):
-    root: A
-    loc: Location
-
-
-@dataclass
-class SubtreeDecl(A):
-    name: str
-    root: A
-    loc: Location
-
-
-# --------------------------------------------------------------------------- AST: statements
-
-
-@dataclass
-class SAssign(A):
-    var: str
-    expr: A
-    loc: Location
-
-
-@dataclass
-class SChoose(A):
-    var: str
-    values: Optional[A]  # SetE | RangeE | Name of a set constant | None (whole domain)
-    loc: Location
-
-
-@dataclass
-class SMonitor(A):
-    var: str
-    mode: str
-    monitor: str
-    policy: Optional[str]
-    monitor_loc: Location
-    loc: Location
-
-
-@dataclass
-class SIf(A):
-    cond: A
-    then: list
-    other: list
-    loc: Location
-
-
-@dataclass
-class SReturn(A):
-    expr: A
-    loc: Location
-
-
-# --------------------------------------------------------------------------- AST: tree
-
-
-@dataclass
-class TComposite(A):
-    kind: str  # sequence | selector | parallel
-    mods: list  # list of (word, loc): memory | success_on_all | success_on_one
-    name: Optional[str]
-    children: list
-    loc: Location
-
-
-@dataclass
-class TDecorator(A):
-    kind: str  # inverter | force | repeat | one_shot | not
-    child: A
-    arg: Any  # force: 'failure_is_success'; repeat: Num | Name
-    loc: Location
-    name: Optional[str] = None
-
-
-@dataclass
-class TRef(A):
-    name: str
-    loc: Location
-
-
-@dataclass
-class ModelAst:
-    file: str
-    header: Optional[ModelHeader]
-    decls: list = field(default_factory=list)
-
-
-# --------------------------------------------------------------------------- the parser
+from .ast_nodes import (ActionDecl, BoolLit, BoolT, Binop, CaseE, Call, CheckDecl, ConstDecl, DefineDecl,
+                  EnumDecl, InE, IteE, ModelAst, ModelHeader, MonitorLtl, MonitorNever, Name, NamedT,
+                  NodeRef, Num, PathE, PrereqDecl, RangeE, RangeT, SAssign, SChoose, SetE, SIf,
+                  SMonitor, SpecDecl, SReturn, SubtreeDecl, TableDecl, TComposite, TDecorator,
+                  TRef, TreeDecl, TupleE, Unop, UpdateDecl, VarDecl, ViewDecl)
+from .grammar import lark_parser
+from .syntax_errors import syntax_error
 
 _OPS = {"!": "not", "&&": "and", "||": "or", "->": "implies", "<->": "iff", "[]": "G", "<>": "F", "V": "R"}
 
@@ -363,12 +33,6 @@ _NUMSET_TOKEN = re.compile(
     r"(?P<range>-?[0-9]+\.\.-?[0-9]+)|(?P<num>-?[0-9]+)|(?P<open>\()|(?P<close>\))|(?P<comma>,)"
     r"|(?P<ws>\s+)|(?P<bad>.)")
 
-
-@lru_cache(maxsize=1)
-def _lark() -> Lark:
-    grammar = (Path(__file__).parent / "bt.lark").read_text()
-    return Lark(grammar, parser="lalr", lexer="contextual", start=["start", "formula_only"],
-                propagate_positions=True, maybe_placeholders=False, cache=True)
 
 
 def _op(tok) -> str:
@@ -789,129 +453,6 @@ class _ToAst(Transformer):
         return RangeE(ch[0], ch[1], self._loc(meta))
 
 
-# --------------------------------------------------------------------------- errors
-
-_WORDS = {
-    "NAME": "a name",
-    "DECLNAME": "a declaration 'name: type'",
-    "ASSIGNNAME": "an assignment 'name := …'",
-    "NODEREF": "a node id like 'name@2'",
-    "INT": "a number",
-    "STRING": 'a quoted "string"',
-    "$END": "the end of the file",
-}
-
-
-def _words(names) -> list[str]:
-    parser = _lark()
-    out = set()
-    for n in names:
-        if n in _WORDS:
-            out.add(_WORDS[n])
-            continue
-        try:
-            pat = parser.get_terminal(n).pattern
-        except KeyError:
-            out.add(n.lower())
-            continue
-        if isinstance(pat, lark.lexer.PatternStr):
-            out.add(f"'{pat.value}'")
-        else:
-            out.add(n.lower())
-    return sorted(out, key=lambda w: (not w[0].isalpha(), w))
-
-
-_EXPR_START = {"NAME", "INT", "LPAR", "MINUS", "NOT", "BANG", "CASE", "TRUE", "FALSE", "IF", "A", "E",
-               "G", "F", "X", "AG", "AF", "AX", "EG", "EF", "EX", "LSQB", "__ANON_0", "__ANON_1"}
-
-
-def _expected_text(names) -> str:
-    names = set(names)
-    parser = _lark()
-    starts = set()
-    for n in names:
-        try:
-            pat = parser.get_terminal(n).pattern
-        except KeyError:
-            continue
-        if n in ("NAME", "INT") or (isinstance(pat, lark.lexer.PatternStr) and pat.value in (
-                "(", "-", "not", "!", "case", "true", "false", "if", "A", "E", "G", "F", "X",
-                "AG", "AF", "AX", "EG", "EF", "EX", "[]", "<>")):
-            starts.add(n)
-    words = []
-    if "NAME" in starts and "INT" in starts and len(starts) >= 4:
-        names -= starts
-        words.append("an expression")
-    words += _words(names)
-    if len(words) > 10:
-        words = [w for w in words if not w.startswith("'") or w[1:-1].isalpha()][:10] + ["…"]
-    return ", ".join(words)
-
-
-def _syntax_error(exc: lark.exceptions.UnexpectedInput, where) -> BtmError:
-    loc = where(max(exc.line, 1) if exc.line not in (None, -1) else 1,
-                max(exc.column, 1) if exc.column not in (None, -1) else 1)
-    if isinstance(exc, lark.exceptions.UnexpectedCharacters):
-        ch = exc.char
-        allowed = exc.allowed or set()
-        hint = f"expected {_expected_text(allowed)}" if allowed else None
-        return BtmError(f"unexpected character {ch!r}", loc, hint)
-    if isinstance(exc, lark.exceptions.UnexpectedEOF):
-        return BtmError("unexpected end of the file", loc,
-                        f"expected {_expected_text(exc.expected)}")
-    if isinstance(exc, lark.exceptions.UnexpectedToken):
-        tok = exc.token
-        expected = exc.accepts or exc.expected
-        if tok.type == "$END":
-            what = "unexpected end of the file"
-            # point at the end of the text rather than at 1:1
-        else:
-            what = f"unexpected {str(tok)!r}"
-        hint = f"expected {_expected_text(expected)}" if expected else None
-        return BtmError(what, loc, hint)
-    return BtmError(f"syntax error: {exc}", loc)
-
-
-@lru_cache(maxsize=1)
-def reserved_words() -> frozenset:
-    """Every keyword of the language (they cannot be used as names)."""
-    import re
-
-    out = set()
-    for t in _lark().terminals:
-        if isinstance(t.pattern, lark.lexer.PatternStr) and re.fullmatch(r"[A-Za-z_]\w*", t.pattern.value):
-            out.add(t.pattern.value)
-    return frozenset(out)
-
-
-def _reserved_hint(err: BtmError, exc, text: str) -> None:
-    """If a reserved word stands where a name was probably meant, say so."""
-    import re
-
-    pos = getattr(exc, "pos_in_stream", None)
-    tok = getattr(exc, "token", None)
-    if tok is not None and getattr(tok, "start_pos", None) is not None:
-        pos = tok.start_pos
-    if pos is None:
-        return
-    words = []
-    if tok is not None and str(tok) in reserved_words():
-        words.append(str(tok))
-    before = re.search(r"([A-Za-z_]\w*)\s*$", text[:pos])
-    if before and before.group(1) in reserved_words():
-        words.append(before.group(1))
-    for w in words:
-        if w in ("A", "E", "G", "F", "X", "U", "R", "W", "V") or (tok is not None and str(tok) == w):
-            note = f"'{w}' is a reserved word and cannot be used as a name"
-            err.hint = f"{err.hint}; {note}" if err.hint else note
-            return
-
-
-def _end_location(text: str, where) -> Callable:
-    lines = text.split("\n")
-    return where(len(lines), len(lines[-1]) + 1)
-
-
 def parse(text: str, file: str = "<string>") -> ModelAst:
     """Parse a whole .bt text into a `ModelAst`. Raises BtmError on syntax errors."""
 
@@ -921,7 +462,9 @@ def parse(text: str, file: str = "<string>") -> ModelAst:
     return _parse(text, file, where, "start")
 
 
-def _parse(text, file, where, start):
+def _parse(text: str, file: str, where: Callable[[int, int], Location], start: str):
+    """Parse `text` from the grammar's `start` symbol; a quoted formula inside is
+    parsed recursively with locations shifted to where the string stands."""
     def parse_formula(tok: Token):
         inner = str(tok)[1:-1]
         line0, col0 = tok.line, tok.column + 1
@@ -931,17 +474,10 @@ def _parse(text, file, where, start):
 
         return _parse(inner, file, where2, "formula_only")
 
-    lk = _lark()
     try:
-        tree = lk.parse(text, start=start)
+        tree = lark_parser().parse(text, start=start)
     except lark.exceptions.UnexpectedInput as exc:
-        err = _syntax_error(exc, where)
-        _reserved_hint(err, exc, text)
-        if isinstance(exc, (lark.exceptions.UnexpectedEOF,)) or (
-            isinstance(exc, lark.exceptions.UnexpectedToken) and exc.token.type == "$END"
-        ):
-            err.loc = _end_location(text, where)
-        raise err from None
+        raise syntax_error(exc, text, where) from None
     except lark.exceptions.LarkError as exc:  # pragma: no cover - defensive
         raise BtmError(f"syntax error: {exc}", where(1, 1)) from None
     try:

@@ -1,0 +1,343 @@
+"""The plain AST of a .bt file: dataclasses with locations, built by parser.py.
+
+Nothing here knows what a name means (that is the checker's job, dsl/check/).
+Operators are already normalised by the parser (`!`→not, `&&`→and, `||`→or,
+`->`→implies, `<->`→iff, `[]`→G, `<>`→F, `V`→R, `AG p`→PathE('A', Unop('G', p))).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+from ..errors import Location
+
+# --------------------------------------------------------------------------- AST: expressions
+
+
+@dataclass
+class A:
+    """Base of AST nodes; every node has a `loc`."""
+
+
+@dataclass
+class Num(A):
+    value: int
+    loc: Location
+
+
+@dataclass
+class BoolLit(A):
+    value: bool
+    loc: Location
+
+
+@dataclass
+class Name(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class Call(A):
+    func: str
+    args: list
+    loc: Location
+
+
+@dataclass
+class NodeRef(A):
+    """`success(name@2)`: a node id with an instance number."""
+
+    func: str
+    ref: str
+    loc: Location
+
+
+@dataclass
+class Unop(A):
+    """op: 'not', 'neg', or a temporal 'G' 'F' 'X'."""
+
+    op: str
+    arg: A
+    loc: Location
+
+
+@dataclass
+class Binop(A):
+    """op: + - * div mod == != < <= > >= and or implies iff, temporal U R W."""
+
+    op: str
+    left: A
+    right: A
+    loc: Location
+
+
+@dataclass
+class PathE(A):
+    """CTL path quantifier 'A' | 'E' over a temporal Unop/Binop."""
+
+    quant: str
+    inner: A
+    loc: Location
+
+
+@dataclass
+class IteE(A):
+    cond: A
+    then: A
+    other: A
+    loc: Location
+
+
+@dataclass
+class CaseE(A):
+    """`case subject { items: value, ... else: other }`; subject None = guard case."""
+
+    subject: Optional[A]
+    arms: list  # list of (list of item ASTs, value AST, loc)
+    other: Optional[A]
+    loc: Location
+
+
+@dataclass
+class TupleE(A):
+    items: list
+    loc: Location
+
+
+@dataclass
+class InE(A):
+    lhs: A
+    rhs: A  # SetE | RangeE | other expression (a named set constant)
+    loc: Location
+
+
+@dataclass
+class RangeE(A):
+    lo: A
+    hi: A
+    loc: Location
+
+
+@dataclass
+class SetE(A):
+    items: list
+    loc: Location
+
+
+TEMPORAL_UNARY = {"G", "F", "X"}
+TEMPORAL_BINARY = {"U", "R", "W"}
+
+# --------------------------------------------------------------------------- AST: declarations
+
+
+@dataclass
+class BoolT(A):
+    loc: Location
+
+
+@dataclass
+class NamedT(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class RangeT(A):
+    lo: A
+    hi: A
+    loc: Location
+
+
+@dataclass
+class ModelHeader(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class ConstDecl(A):
+    name: str
+    value: A
+    loc: Location
+
+
+@dataclass
+class EnumDecl(A):
+    name: str
+    members: list  # list of (name, loc)
+    loc: Location
+
+
+@dataclass
+class VarDecl(A):
+    name: str
+    type: A
+    init: Any  # None | ('value', A) | ('any', A | None)
+    env: bool
+    loc: Location
+
+
+@dataclass
+class DefineDecl(A):
+    name: str
+    expr: A
+    loc: Location
+
+
+@dataclass
+class TableDecl(A):
+    name: str
+    params: list  # list of (name, type AST | None, loc)
+    result: A
+    rows: Optional[list]  # list of (key item AST, value AST, loc) for inline tables
+    default: Optional[A]
+    file: Optional[str]
+    file_loc: Optional[Location]
+    loc: Location
+
+
+@dataclass
+class MonitorLtl(A):
+    name: str
+    formula: A
+    loc: Location
+
+
+@dataclass
+class MonitorNever(A):
+    name: str
+    file: str
+    file_loc: Location
+    where: list  # list of (name, expr AST, loc)
+    loc: Location
+
+
+@dataclass
+class CheckDecl(A):
+    name: str
+    expr: A
+    env: bool
+    loc: Location
+
+
+@dataclass
+class ActionDecl(A):
+    name: str
+    body: list
+    loc: Location
+
+
+@dataclass
+class UpdateDecl(A):
+    body: list
+    loc: Location
+
+
+@dataclass
+class PrereqDecl(A):
+    expr: A
+    loc: Location
+
+
+@dataclass
+class SpecDecl(A):
+    name: str
+    kind: str
+    formula: A
+    loc: Location
+
+
+@dataclass
+class ViewDecl(A):
+    name: str
+    items: list  # list of (key, value AST, loc)
+    loc: Location
+
+
+@dataclass
+class TreeDecl(A):
+    root: A
+    loc: Location
+
+
+@dataclass
+class SubtreeDecl(A):
+    name: str
+    root: A
+    loc: Location
+
+
+# --------------------------------------------------------------------------- AST: statements
+
+
+@dataclass
+class SAssign(A):
+    var: str
+    expr: A
+    loc: Location
+
+
+@dataclass
+class SChoose(A):
+    var: str
+    values: Optional[A]  # SetE | RangeE | Name of a set constant | None (whole domain)
+    loc: Location
+
+
+@dataclass
+class SMonitor(A):
+    var: str
+    mode: str
+    monitor: str
+    policy: Optional[str]
+    monitor_loc: Location
+    loc: Location
+
+
+@dataclass
+class SIf(A):
+    cond: A
+    then: list
+    other: list
+    loc: Location
+
+
+@dataclass
+class SReturn(A):
+    expr: A
+    loc: Location
+
+
+# --------------------------------------------------------------------------- AST: tree
+
+
+@dataclass
+class TComposite(A):
+    kind: str  # sequence | selector | parallel
+    mods: list  # list of (word, loc): memory | success_on_all | success_on_one
+    name: Optional[str]
+    children: list
+    loc: Location
+
+
+@dataclass
+class TDecorator(A):
+    kind: str  # inverter | force | repeat | one_shot | not
+    child: A
+    arg: Any  # force: 'failure_is_success'; repeat: Num | Name
+    loc: Location
+    name: Optional[str] = None
+
+
+@dataclass
+class TRef(A):
+    name: str
+    loc: Location
+
+
+@dataclass
+class ModelAst:
+    file: str
+    header: Optional[ModelHeader]
+    decls: list = field(default_factory=list)

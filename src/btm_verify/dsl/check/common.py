@@ -1,0 +1,85 @@
+"""Helpers shared by the checker's parts: errors, type words, value tests, contexts."""
+from __future__ import annotations
+
+from ...errors import BtmError
+from .. import model as m
+
+BUILTIN_FUNCS = {"min", "max", "abs", "clamp"}
+STATUS_FUNCS = {"success", "failure", "running", "active"}
+RESERVED = BUILTIN_FUNCS | STATUS_FUNCS | {"Status", "Verdict"}
+
+
+def _err(msg, loc, hint=None):
+    return BtmError(msg, loc, hint)
+
+
+def _tname(t) -> str:
+    if isinstance(t, m.IntType):
+        return "an integer" if t.lo != t.hi else f"the integer {t.lo}"
+    if isinstance(t, m.BoolType):
+        return "a boolean"
+    if isinstance(t, m.EnumType):
+        return f"a {t.name} value"
+    if isinstance(t, m.TupleType):
+        return f"a {len(t.elems)}-tuple"
+    return str(t)
+
+
+def _kind(t) -> str:
+    return "int" if isinstance(t, m.IntType) else "bool" if isinstance(t, m.BoolType) else (
+        t.name if isinstance(t, m.EnumType) else "tuple")
+
+
+def _a(word: str) -> str:
+    return ("an " if word[0] in "aeiou" else "a ") + word
+
+
+def _value_type(v):
+    if isinstance(v, bool):
+        return m.BOOL
+    if isinstance(v, int):
+        return m.IntType(v, v)
+    raise TypeError(v)
+
+
+def _fmt(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, tuple):
+        if len(v) == 1:
+            return _fmt(v[0])
+        return "(" + ", ".join(_fmt(x) for x in v) + ")"
+    return str(v)
+
+
+def _in_domain(value, t) -> bool:
+    if isinstance(t, m.IntType):
+        return isinstance(value, int) and not isinstance(value, bool) and t.lo <= value <= t.hi
+    if isinstance(t, m.BoolType):
+        return isinstance(value, bool)
+    if isinstance(t, m.EnumType):
+        return isinstance(value, str) and value in t.members
+    return False
+
+
+def _trunc_div(a: int, b: int) -> int:
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b > 0) else -q
+
+
+def _c_mod(a: int, b: int) -> int:
+    return a - b * _trunc_div(a, b)
+
+
+class Ctx:
+    """Where an expression is: what it may read."""
+
+    def __init__(self, where: str, vars=True, env=True, status=False, const=False):
+        self.where = where
+        self.vars = vars
+        self.env = env
+        self.status = status
+        self.const = const
+
+
+CONST_CTX = Ctx("a constant", vars=False, env=False)

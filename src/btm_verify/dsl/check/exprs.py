@@ -1,0 +1,374 @@
+"""Expressions: typing, constant folding, interval types, define substitution.
+
+Integer expressions carry their static value interval as their type
+(`IntType(lo, hi)`, interval arithmetic), which is how an assignment that can
+leave its variable's domain, or a division by a range containing 0, is found.
+`case` becomes nested `Ite`, `clamp` becomes min/max, defines are substituted.
+"""
+from __future__ import annotations
+
+import difflib
+
+from .. import ast_nodes as P
+from .. import model as m
+from .common import (BUILTIN_FUNCS, CONST_CTX, STATUS_FUNCS, Ctx, _a, _c_mod, _err, _kind, _tname,
+                     _trunc_div, _value_type)
+
+
+class Expressions:
+    """Part of `Checker`: AST expression → typed `model.Expr`."""
+
+    def _expr_for(self, ast, ctx, t) -> m.Expr:
+        """Like _expr, with a better message for an unknown member of an expected enum."""
+        if isinstance(ast, P.Name) and isinstance(t, m.EnumType) and ast.name not in self.decls \
+                and ast.name not in self.members:
+            close = difflib.get_close_matches(ast.name, t.members, n=2, cutoff=0.5)
+            raise _err(f"'{ast.name}' is not a member of {t.name}", ast.loc,
+                       ("did you mean " + " or ".join(f"'{c}'" for c in close) + "?") if close
+                       else f"{t.name} has: {', '.join(t.members)}")
+        return self._expr(ast, ctx)
+
+    def _compatible(self, a, b) -> bool:
+        return _kind(a) == _kind(b)
+
+    def _bool(self, ast, ctx) -> m.Expr:
+        e = self._expr(ast, ctx)
+        if not isinstance(e.type, m.BoolType):
+            raise _err(f"expected a condition (a boolean) in {ctx.where}, found {_tname(e.type)}",
+                       ast.loc, "compare it, e.g. x == 1")
+        return e
+
+    def _int(self, ast, ctx, what) -> m.Expr:
+        e = self._expr(ast, ctx)
+        if not isinstance(e.type, m.IntType):
+            raise _err(f"{what} needs an integer, found {_tname(e.type)}", ast.loc)
+        return e
+
+    def _expr(self, ast, ctx: Ctx) -> m.Expr:
+        meth = getattr(self, "_e_" + type(ast).__name__, None)
+        if meth is None:
+            raise _err("a set or range cannot be used as a value here", ast.loc,
+                       "sets and ranges go after `in`, `any` or in a constant")
+        return meth(ast, ctx)
+
+    def _e_Num(self, ast, ctx):
+        return m.Lit(ast.value, m.IntType(ast.value, ast.value), ast.loc)
+
+    def _e_BoolLit(self, ast, ctx):
+        return m.Lit(ast.value, m.BOOL, ast.loc)
+
+    def _e_Name(self, ast, ctx):
+        name = ast.name
+        d = self.decls.get(name)
+        if d is None:
+            if name in self.members:
+                return m.Lit(name, self.members[name], ast.loc)
+            raise self._undefined(name, ast.loc)
+        kind = d[0]
+        if kind == "enum member":
+            return m.Lit(name, self.members[name], ast.loc)
+        if kind == "constant":
+            v = self._const(name, ast.loc)
+            if isinstance(v, tuple):
+                raise _err(f"'{name}' is a set; it can only be used after `in` or `any`", ast.loc,
+                           f"write e.g. `(x, y) in {name}`")
+            t = self.members[v] if isinstance(v, str) else _value_type(v)
+            return m.Lit(v, t, ast.loc)
+        if kind.endswith("variable"):
+            if not ctx.vars:
+                raise _err(f"variable '{name}' cannot be used in {ctx.where}", ast.loc,
+                           "only constants are allowed here")
+            var = self.variables.get(name)
+            if var is None:  # a variable referenced while typing variables
+                raise _err(f"variable '{name}' cannot be used in {ctx.where}", ast.loc)
+            if var.env and not ctx.env:
+                raise _err(f"environment variable '{name}' cannot be read in {ctx.where}", ast.loc,
+                           "use an `env_check` to read environment variables")
+            return m.Var(name, var.type, ast.loc)
+        if kind == "define":
+            if name in self.define_busy:
+                raise _err(f"define '{name}' refers to itself", ast.loc,
+                           "break the cycle: " + " -> ".join(self.define_busy + [name]))
+            self.define_busy.append(name)
+            try:
+                return self._expr(d[1].expr, ctx)
+            finally:
+                self.define_busy.pop()
+        if kind in ("check", "env_check", "action", "subtree"):
+            raise _err(f"'{name}' is {_a(kind)}, not a value", ast.loc,
+                       f"in a spec, use success({name}), failure({name}), running({name}) or active({name})")
+        if kind == "table":
+            raise _err(f"table '{name}' needs arguments", ast.loc, f"write {name}(…)")
+        raise _err(f"'{name}' is {_a(kind)}, not a value", ast.loc)
+
+    def _e_Call(self, ast, ctx):
+        f = ast.func
+        args = ast.args
+        if f in ("min", "max"):
+            if len(args) < 2:
+                raise _err(f"{f} needs at least two arguments", ast.loc)
+            es = [self._int(a, ctx, f) for a in args]
+            acc = es[0]
+            for e in es[1:]:
+                acc = self._binary(f, acc, e, ast.loc)
+            return acc
+        if f == "abs":
+            if len(args) != 1:
+                raise _err("abs takes one argument", ast.loc)
+            e = self._int(args[0], ctx, "abs")
+            return self._unary("abs", e, ast.loc)
+        if f == "clamp":
+            if len(args) != 3:
+                raise _err("clamp takes three arguments: clamp(value, lo, hi)", ast.loc)
+            e, lo, hi = (self._int(a, ctx, "clamp") for a in args)
+            return self._binary("min", self._binary("max", e, lo, ast.loc), hi, ast.loc)
+        if f in STATUS_FUNCS:
+            if len(args) != 1 or not isinstance(args[0], P.Name):
+                raise _err(f"{f}(…) takes the name of one node", ast.loc)
+            return self._status(f, args[0].name, args[0].loc, ctx, ast.loc)
+        d = self.decls.get(f)
+        if d is None:
+            raise self._undefined(f, ast.loc, "function",
+                                  pool=list(BUILTIN_FUNCS | STATUS_FUNCS) + list(self.tables))
+        if d[0] != "table":
+            raise _err(f"'{f}' is a {d[0]}, not a table or function", ast.loc)
+        table = self.tables.get(f) or self._table(d[1])
+        if len(args) != len(table.params):
+            raise _err(f"table '{f}' takes {len(table.params)} arguments, given {len(args)}", ast.loc)
+        es = []
+        for i, (a, pt) in enumerate(zip(args, table.params)):
+            e = self._expr(a, ctx)
+            if not self._compatible(e.type, pt):
+                raise _err(f"argument {i + 1} of table '{f}' is {_tname(e.type)}, expected {pt}", a.loc)
+            if isinstance(pt, m.IntType) and table.default is None and not (
+                    pt.lo <= e.type.lo and e.type.hi <= pt.hi):
+                raise _err(f"argument {i + 1} of table '{f}' ranges over {e.type.lo}..{e.type.hi}, "
+                           f"outside the parameter's domain {pt}", a.loc,
+                           "give the table an `else` value or clamp the argument")
+            es.append(e)
+        if all(isinstance(e, m.Lit) for e in es):
+            v = table.lookup(tuple(e.value for e in es))
+            if v is not None:
+                return m.Lit(v, table.result if not isinstance(v, int) or isinstance(v, bool)
+                             else m.IntType(v, v), ast.loc)
+        rt = table.result
+        if isinstance(rt, m.IntType):
+            vals = list(table.rows.values()) + ([table.default] if table.default is not None else [])
+            rt = m.IntType(min(vals), max(vals)) if vals else rt
+        return m.TableCall(f, tuple(es), rt, ast.loc)
+
+    def _e_NodeRef(self, ast, ctx):
+        if ast.func not in STATUS_FUNCS:
+            raise _err(f"'{ast.ref}' is a node id; only success/failure/running/active take one",
+                       ast.loc)
+        return self._status(ast.func, ast.ref, ast.loc, ctx, ast.loc)
+
+    def _status(self, f, ref, ref_loc, ctx, loc):
+        if not ctx.status:
+            raise _err(f"{f}(…) can only be used in specs", loc,
+                       "node statuses exist only in specs (invariant, ltl, ctl)")
+        if ref in self.all_ids:
+            return m.NodeStatus(f, ref, loc=loc)
+        if ref in self.node_ids:
+            return m.NodeStatus(f, self.node_ids[ref][0], loc=loc)
+        d = self.decls.get(ref)
+        if d is not None and d[0] in ("check", "env_check", "action", "subtree"):
+            raise _err(f"{d[0]} '{ref}' is not part of the tree", ref_loc,
+                       "use it in the `tree` or refer to a node that is")
+        raise self._undefined(ref, ref_loc, "node", pool=sorted(self.all_ids))
+
+    def _e_Unop(self, ast, ctx):
+        if ast.op in P.TEMPORAL_UNARY:
+            raise _err(f"temporal operator {ast.op} outside an LTL/CTL formula", ast.loc,
+                       "temporal operators are allowed in `ltl`/`ctl` specs and monitors only")
+        if ast.op == "not":
+            e = self._bool(ast.arg, ctx)
+            if isinstance(e, m.Lit):
+                return m.Lit(not e.value, m.BOOL, ast.loc)
+            return m.Unary("not", e, m.BOOL, ast.loc)
+        e = self._int(ast.arg, ctx, "unary minus")
+        return self._unary("neg", e, ast.loc)
+
+    def _unary(self, op, e, loc):
+        t = e.type
+        if op == "neg":
+            nt = m.IntType(-t.hi, -t.lo)
+            if isinstance(e, m.Lit):
+                return m.Lit(-e.value, nt, loc)
+        else:  # abs
+            if t.lo >= 0:
+                nt = t
+            elif t.hi <= 0:
+                nt = m.IntType(-t.hi, -t.lo)
+            else:
+                nt = m.IntType(0, max(-t.lo, t.hi))
+            if isinstance(e, m.Lit):
+                return m.Lit(abs(e.value), m.IntType(abs(e.value), abs(e.value)), loc)
+        return m.Unary(op, e, nt, loc)
+
+    def _e_PathE(self, ast, ctx):
+        raise _err("CTL path quantifier outside a `ctl` spec", ast.loc,
+                   "AG/EF/A[…]/E[…] are allowed in `ctl` specs only")
+
+    def _e_Binop(self, ast, ctx):
+        op = ast.op
+        if op in P.TEMPORAL_BINARY:
+            raise _err(f"temporal operator {op} outside an LTL/CTL formula", ast.loc,
+                       "temporal operators are allowed in `ltl`/`ctl` specs and monitors only")
+        if op in ("and", "or", "implies", "iff"):
+            a, b = self._bool(ast.left, ctx), self._bool(ast.right, ctx)
+            return self._binary(op, a, b, ast.loc)
+        if op in ("==", "!="):
+            a, b = self._expr(ast.left, ctx), self._expr(ast.right, ctx)
+            if isinstance(a.type, m.TupleType) or isinstance(b.type, m.TupleType) or \
+                    not self._compatible(a.type, b.type):
+                raise _err(f"cannot compare {_tname(a.type)} with {_tname(b.type)}", ast.loc,
+                           "both sides of == and != must have the same type")
+            return self._binary(op, a, b, ast.loc)
+        a = self._int(ast.left, ctx, f"'{op}'")
+        b = self._int(ast.right, ctx, f"'{op}'")
+        return self._binary(op, a, b, ast.loc)
+
+    def _binary(self, op, a, b, loc):
+        if op in ("and", "or", "implies", "iff", "==", "!=", "<", "<=", ">", ">="):
+            if isinstance(a, m.Lit) and isinstance(b, m.Lit):
+                x, y = a.value, b.value
+                v = {"and": lambda: x and y, "or": lambda: x or y,
+                     "implies": lambda: (not x) or y, "iff": lambda: x == y,
+                     "==": lambda: x == y, "!=": lambda: x != y, "<": lambda: x < y,
+                     "<=": lambda: x <= y, ">": lambda: x > y, ">=": lambda: x >= y}[op]()
+                return m.Lit(bool(v), m.BOOL, loc)
+            return m.Binary(op, a, b, m.BOOL, loc)
+        s, t = a.type, b.type
+        if op == "+":
+            nt = (s.lo + t.lo, s.hi + t.hi)
+        elif op == "-":
+            nt = (s.lo - t.hi, s.hi - t.lo)
+        elif op == "*":
+            c = [s.lo * t.lo, s.lo * t.hi, s.hi * t.lo, s.hi * t.hi]
+            nt = (min(c), max(c))
+        elif op in ("div", "mod"):
+            if t.lo <= 0 <= t.hi:
+                what = "the divisor is 0" if t.lo == t.hi == 0 else f"the divisor ranges over {t}, which contains 0"
+                raise _err(f"division by zero possible in '{op}': {what}", loc,
+                           "make sure the divisor cannot be 0, e.g. max(d, 1)")
+            if op == "div":
+                c = [_trunc_div(x, y) for x in (s.lo, s.hi) for y in (t.lo, t.hi)]
+                nt = (min(c), max(c))
+            else:
+                mm = max(abs(t.lo), abs(t.hi)) - 1
+                if s.lo >= 0:
+                    nt = (0, min(s.hi, mm))
+                elif s.hi <= 0:
+                    nt = (max(s.lo, -mm), 0)
+                else:
+                    nt = (max(s.lo, -mm), min(s.hi, mm))
+        elif op == "min":
+            nt = (min(s.lo, t.lo), min(s.hi, t.hi))
+        elif op == "max":
+            nt = (max(s.lo, t.lo), max(s.hi, t.hi))
+        else:  # pragma: no cover
+            raise AssertionError(op)
+        if isinstance(a, m.Lit) and isinstance(b, m.Lit):
+            x, y = a.value, b.value
+            v = {"+": x + y, "-": x - y, "*": x * y, "min": min(x, y), "max": max(x, y),
+                 "div": _trunc_div(x, y) if op == "div" else 0,
+                 "mod": _c_mod(x, y) if op == "mod" else 0}[op]
+            return m.Lit(v, m.IntType(v, v), loc)
+        return m.Binary(op, a, b, m.IntType(*nt), loc)
+
+    def _join(self, a, b, loc, what):
+        if not self._compatible(a, b):
+            raise _err(f"the branches of {what} have different types: {_tname(a)} and {_tname(b)}",
+                       loc, "give every branch the same type")
+        if isinstance(a, m.IntType):
+            return m.IntType(min(a.lo, b.lo), max(a.hi, b.hi))
+        if isinstance(a, m.EnumType) and a != b:
+            raise _err(f"the branches of {what} mix {a.name} and {b.name} values", loc)
+        return a
+
+    def _ite(self, c, t, e, loc, what):
+        typ = self._join(t.type, e.type, loc, what)
+        if isinstance(c, m.Lit):
+            return t if c.value else e
+        return m.Ite(c, t, e, typ, loc)
+
+    def _e_IteE(self, ast, ctx):
+        c = self._bool(ast.cond, ctx)
+        t = self._expr(ast.then, ctx)
+        e = self._expr(ast.other, ctx)
+        return self._ite(c, t, e, ast.loc, "if-then-else")
+
+    def _e_CaseE(self, ast, ctx):
+        arms = []  # (cond Expr | None, value Expr, loc)
+        subject = None
+        if ast.subject is not None:
+            subject = self._expr(ast.subject, ctx)
+            if isinstance(subject.type, m.TupleType):
+                raise _err("case on a tuple is not supported", ast.subject.loc)
+        covered = set()
+        for items, value_ast, loc in ast.arms:
+            if subject is None:
+                if len(items) != 1 or isinstance(items[0], P.RangeE):
+                    raise _err("a guard case arm has one condition", loc,
+                               "write `case { cond: value, …, else: value }`")
+                cond = self._bool(items[0], ctx)
+            else:
+                vals = []
+                for it in items:
+                    if isinstance(it, P.RangeE):
+                        vals.extend(self._set_column(it)[0])
+                        if not isinstance(subject.type, m.IntType):
+                            raise _err(f"a range cannot match {_tname(subject.type)}", it.loc)
+                    else:
+                        e = self._expr(it, CONST_CTX)
+                        if not self._compatible(e.type, subject.type):
+                            raise _err(f"case value is {_tname(e.type)} but the subject is "
+                                       f"{_tname(subject.type)}", it.loc)
+                        if isinstance(subject.type, m.EnumType) and e.type != subject.type:
+                            raise _err(f"'{e.value}' is not a {subject.type.name} value", it.loc)
+                        vals.append(e.value)
+                covered.update(vals)
+                if len(vals) == 1:
+                    cond = self._binary("==", subject, m.Lit(vals[0], _value_type(vals[0]) if not isinstance(vals[0], str) else subject.type, loc), loc)
+                else:
+                    cond = m.InSet((subject,), frozenset((v,) for v in vals), loc=loc)
+                    if isinstance(subject, m.Lit):
+                        cond = m.Lit(subject.value in vals, m.BOOL, loc)
+            arms.append((cond, self._expr(value_ast, ctx), loc))
+        if ast.other is not None:
+            acc = self._expr(ast.other, ctx)
+        else:
+            exhaustive = subject is not None and not isinstance(subject.type, m.TupleType) and \
+                set(subject.type.values()) <= covered
+            if not exhaustive and not (arms and isinstance(arms[-1][0], m.Lit) and arms[-1][0].value):
+                raise _err("case without `else` does not cover every value", ast.loc,
+                           "add `else: value` as the last arm")
+            cond, acc, _ = arms.pop()
+        for cond, value, loc in reversed(arms):
+            acc = self._ite(cond, value, acc, loc, "case")
+        return acc
+
+    def _e_TupleE(self, ast, ctx):
+        raise _err("a tuple can only stand on the left of `in` or as a table key", ast.loc,
+                   "write `(a, b) in SET`")
+
+    def _e_InE(self, ast, ctx):
+        lhs = ast.lhs.items if isinstance(ast.lhs, P.TupleE) else [ast.lhs]
+        es = []
+        for it in lhs:
+            if isinstance(it, P.RangeE):
+                raise _err("a range on the left of `in`", it.loc, "ranges go on the right of `in`")
+            es.append(self._expr(it, ctx))
+        members, arity, kinds = self._set(ast.rhs)
+        if arity is not None and arity != len(es):
+            raise _err(f"`in` compares a {len(es)}-tuple with a set of {arity}-tuples", ast.loc,
+                       "the tuple on the left needs as many components as the set's elements")
+        if kinds:
+            for i, (e, k) in enumerate(zip(es, kinds)):
+                if _kind(e.type) != k:
+                    raise _err(f"component {i + 1} of `in` is {_tname(e.type)} but the set holds {k} values",
+                               lhs[i].loc)
+        if all(isinstance(e, m.Lit) for e in es):
+            return m.Lit(tuple(e.value for e in es) in members, m.BOOL, ast.loc)
+        return m.InSet(tuple(es), members, loc=ast.loc)

@@ -1,0 +1,158 @@
+"""Names, constants, types and variables: the checker's symbol table.
+
+One namespace holds constants, enums and their members, variables, defines,
+tables, monitors, checks, actions and subtrees (specs and views have their
+own). `Scopes` owns the state every other part of the checker reads.
+"""
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+
+from .. import ast_nodes as P
+from .. import model as m
+from ..grammar import reserved_words
+from .common import CONST_CTX, RESERVED, _a, _err, _fmt, _in_domain, _tname
+
+
+class Scopes:
+    """Declared names and their meaning; constants evaluated on first use."""
+
+    def __init__(self, ast: P.ModelAst, file: str, base_dir: Path):
+        self.ast = ast
+        self.file = file
+        self.base_dir = base_dir
+        self.decls: dict = {}  # name -> (kind, decl AST)
+        self.consts: dict = {}  # name -> value (int|bool|str|('set', frozenset, arity, kinds))
+        self.const_busy: set = set()
+        self.enums: dict = {"Status": m.STATUS, "Verdict": m.VERDICT}
+        self.members: dict = {}  # member -> EnumType
+        for t in (m.STATUS, m.VERDICT):
+            for mem in t.members:
+                self.members[mem] = t
+        self.variables: dict = {}
+        self.define_busy: list = []
+        self.tables: dict = {}
+        self.monitors: dict = {}
+        self.monitor_used: set = set()
+        self.leaf_cache: dict = {}
+        self.node_ids: dict = {}  # name -> list of ids (expansion order)
+        self.all_ids: set = set()
+
+    def _declare(self, name, kind, decl, loc):
+        if name in reserved_words():
+            raise _err(f"'{name}' is a reserved word and cannot be used as a name", loc,
+                       "choose another name")
+        if name in RESERVED:
+            raise _err(f"'{name}' is a built-in name and cannot be declared", loc,
+                       "choose another name")
+        if name in self.members and name not in self.decls:
+            raise _err(f"'{name}' is already a member of the built-in enum "
+                       f"{self.members[name].name}", loc, "choose another name")
+        if name in self.decls:
+            prev = self.decls[name]
+            raise _err(f"'{name}' is already declared as {_a(prev[0])} at {prev[2]}", loc,
+                       "rename one of them")
+        self.decls[name] = (kind, decl, loc)
+
+    def _undefined(self, name, loc, what="name", pool=None):
+        pool = list(self.decls) + list(self.members) if pool is None else list(pool)
+        close = difflib.get_close_matches(name, pool, n=3, cutoff=0.6)
+        if close:
+            hint = "did you mean " + " or ".join(f"'{c}'" for c in close) + "?"
+        elif what == "monitor" and not pool:
+            hint = f"declare it: monitor {name} = ltl …"
+        elif what in ("node", "monitor", "variable", "type", "function") and pool:
+            shown = sorted(pool)[:8]
+            hint = f"known {what}s: " + ", ".join(shown) + (", …" if len(pool) > 8 else "")
+        else:
+            hint = ("declare it (const, enum, blackboard, environment, define, table, "
+                    "check, action or subtree)")
+        return _err(f"undefined {what} '{name}'", loc, hint)
+
+    def _const(self, name, loc):
+        if name in self.consts:
+            return self.consts[name]
+        d = self.decls[name][1]
+        if name in self.const_busy:
+            raise _err(f"constant '{name}' is defined in terms of itself", loc,
+                       "break the cycle between the constants")
+        self.const_busy.add(name)
+        if isinstance(d.value, (P.SetE, P.RangeE)):
+            value = ("set",) + self._set(d.value)
+        else:
+            e = self._expr(d.value, CONST_CTX)
+            if not isinstance(e, m.Lit):
+                raise _err(f"constant '{name}' is not a constant value", d.value.loc,
+                           "a constant may only use numbers, enum members and other constants")
+            value = e.value
+        self.const_busy.discard(name)
+        self.consts[name] = value
+        return value
+
+    def _const_int(self, ast, what) -> int:
+        e = self._expr(ast, CONST_CTX)
+        if not isinstance(e, m.Lit) or not isinstance(e.type, m.IntType):
+            raise _err(f"{what} must be a constant integer", ast.loc)
+        return e.value
+
+    def _type(self, ast) -> m.Type:
+        if isinstance(ast, P.BoolT):
+            return m.BOOL
+        if isinstance(ast, P.NamedT):
+            if ast.name in self.enums:
+                return self.enums[ast.name]
+            if ast.name == "int":
+                raise _err("an integer type needs a range", ast.loc, "write lo..hi, e.g. 0..9")
+            d = self.decls.get(ast.name)
+            if d and d[0] == "constant":
+                v = self._const(ast.name, ast.loc)
+                if isinstance(v, tuple) and v[0] == "set" and v[2] == 1 and v[3] == ("int",):
+                    vals = sorted(x[0] for x in v[1])
+                    if vals and vals == list(range(vals[0], vals[-1] + 1)):
+                        return m.IntType(vals[0], vals[-1])
+            raise self._undefined(ast.name, ast.loc, "type", pool=list(self.enums) + ["bool"])
+        if isinstance(ast, P.RangeT):
+            lo = self._const_int(ast.lo, "a range bound")
+            hi = self._const_int(ast.hi, "a range bound")
+            if lo > hi:
+                raise _err(f"empty range {lo}..{hi}", ast.loc, "write the lower bound first")
+            return m.IntType(lo, hi)
+        raise _err("expected a type", ast.loc)
+
+    def _const_value(self, ast, t, what):
+        """A constant expression of type t (checked against the domain)."""
+        e = self._expr_for(ast, CONST_CTX, t)
+        if not isinstance(e, m.Lit):
+            raise _err(f"{what} must be a constant", ast.loc)
+        if not self._compatible(e.type, t) or (isinstance(t, m.EnumType) and e.type != t):
+            raise _err(f"{what} is {_tname(e.type)}, expected {_tname(t)} ({t})", ast.loc)
+        if not _in_domain(e.value, t):
+            raise _err(f"{what} is {_fmt(e.value)}, outside the domain {t}", ast.loc,
+                       f"use a value in {t} or widen the domain")
+        return e.value
+
+    def _variable(self, d: P.VarDecl) -> m.Variable:
+        t = self._type(d.type)
+        if d.init is None or d.init[0] == "any":
+            if d.init is not None and d.init[1] is not None:
+                choices = self._choices(d.init[1], t, f"initial value of '{d.name}'")
+            else:
+                choices = tuple(t.values())
+            return m.Variable(d.name, t, d.env, None, choices, d.loc)
+        value = self._const_value(d.init[1], t, f"the initial value of '{d.name}'")
+        return m.Variable(d.name, t, d.env, value, (), d.loc)
+
+    def _choices(self, ast, t, what) -> tuple:
+        members, arity, kinds = self._set(ast)
+        if arity not in (None, 1):
+            raise _err(f"{what}: a set of {arity}-tuples", ast.loc, "give a set of single values")
+        vals = [x[0] for x in members]
+        if not vals:
+            raise _err(f"{what}: the set is empty", ast.loc, "give at least one value")
+        for v in vals:
+            if not _in_domain(v, t):
+                raise _err(f"{what}: {_fmt(v)} is outside the domain {t}", ast.loc,
+                           f"use values in {t}")
+        order = {v: i for i, v in enumerate(t.values())}
+        return tuple(sorted(set(vals), key=lambda v: order[v]))

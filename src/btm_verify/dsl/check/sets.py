@@ -1,0 +1,72 @@
+"""Constant sets: `{a, b..c, (x, 0..3)}`, ranges and named set constants."""
+from __future__ import annotations
+
+import itertools
+
+from .. import ast_nodes as P
+from .. import model as m
+from .common import CONST_CTX, _err, _kind, _value_type
+
+
+class Sets:
+    """Part of `Checker`: turns set ASTs into (members, arity, column kinds)."""
+
+    def _set_column(self, item):
+        """Values of one tuple component (a constant or a range)."""
+        if isinstance(item, P.RangeE):
+            lo = self._const_int(item.lo, "a range bound")
+            hi = self._const_int(item.hi, "a range bound")
+            if lo > hi:
+                raise _err(f"empty range {lo}..{hi}", item.loc, "write the lower bound first")
+            return list(range(lo, hi + 1)), "int"
+        e = self._expr(item, CONST_CTX)
+        if not isinstance(e, m.Lit):
+            raise _err("set elements must be constants", item.loc)
+        return [e.value], _kind(e.type)
+
+    def _set(self, ast):
+        """A set AST → (frozenset of tuples, arity, column kinds). Arity None for {}."""
+        if isinstance(ast, P.RangeE):
+            vals, kind = self._set_column(ast)
+            return frozenset((v,) for v in vals), 1, ("int",)
+        if isinstance(ast, P.Name):
+            d = self.decls.get(ast.name)
+            if d is None:
+                raise self._undefined(ast.name, ast.loc, "set")
+            if d[0] != "constant":
+                raise _err(f"'{ast.name}' is a {d[0]}, not a set", ast.loc,
+                           "write a set {a, b, …}, a range lo..hi or the name of a set constant")
+            v = self._const(ast.name, ast.loc)
+            if not (isinstance(v, tuple) and v[0] == "set"):
+                return frozenset({(v,)}), 1, (_kind(_value_type(v)) if not isinstance(v, str)
+                                              else self.members[v].name,)
+            return v[1], v[2], v[3]
+        if not isinstance(ast, P.SetE):
+            raise _err("expected a set: {a, b, …}, a range lo..hi or a set constant", ast.loc)
+        members, arity, kinds = set(), None, None
+        for item in ast.items:
+            if isinstance(item, P.Name) and self.decls.get(item.name, ("",))[0] == "constant" and \
+                    isinstance(self._const(item.name, item.loc), tuple):
+                sub, a, k = self._set(item)
+                rows = list(sub)
+            elif isinstance(item, P.TupleE):
+                cols = [self._set_column(c) for c in item.items]
+                rows = list(itertools.product(*[c[0] for c in cols]))
+                a, k = len(cols), tuple(c[1] for c in cols)
+            else:
+                vals, kind = self._set_column(item)
+                rows = [(v,) for v in vals]
+                a, k = 1, (kind,)
+            if a is None:
+                continue
+            if arity is None:
+                arity, kinds = a, list(k)
+            elif a != arity:
+                raise _err(f"set mixes {arity}-tuples and {a}-tuples", item.loc,
+                           "every element of a set has the same number of components")
+            else:
+                for i, (k1, k2) in enumerate(zip(kinds, k)):
+                    if k1 != k2:
+                        raise _err(f"set mixes {k1} and {k2} values in component {i + 1}", item.loc)
+            members.update(rows)
+        return frozenset(members), arity, tuple(kinds) if kinds else None

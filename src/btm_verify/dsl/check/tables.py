@@ -1,0 +1,126 @@
+"""Tables: inline rows or a CSV file, checked against the parameter domains."""
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+from ...errors import Location
+from .. import ast_nodes as P
+from .. import model as m
+from .common import _err, _fmt, _in_domain
+
+
+class Tables:
+    """Part of `Checker`: `table` declarations → `model.Table`."""
+
+    def _table(self, d: P.TableDecl) -> m.Table:
+        if d.name in self.tables:
+            return self.tables[d.name]
+        params = []
+        for pname, ptype, ploc in d.params:
+            if ptype is not None:
+                params.append(self._type(ptype))
+            elif pname in self.variables:
+                params.append(self.variables[pname].type)
+            else:
+                raise _err(f"table parameter '{pname}' has no type and there is no variable '{pname}'",
+                           ploc, f"write `{pname}: TYPE`, e.g. `{pname}: 0..9`")
+        result = self._type(d.result)
+        default = None
+        if d.default is not None:
+            default = self._const_value(d.default, result, f"the default of table '{d.name}'")
+        rows: dict = {}
+        if d.file is None:
+            for key_ast, val_ast, loc in d.rows:
+                if isinstance(key_ast, P.TupleE):
+                    cols = [self._set_column(c) for c in key_ast.items]
+                    if len(cols) != len(params):
+                        raise _err(f"row key has {len(cols)} components, table '{d.name}' has "
+                                   f"{len(params)} parameters", key_ast.loc)
+                else:
+                    if len(params) != 1:
+                        raise _err(f"table '{d.name}' has {len(params)} parameters; write the key as a tuple",
+                                   key_ast.loc)
+                    cols = [self._set_column(key_ast)]
+                for i, ((vals, kind), pt) in enumerate(zip(cols, params)):
+                    for v in vals:
+                        if not _in_domain(v, pt):
+                            raise _err(f"key component {i + 1} = {_fmt(v)} is outside the parameter's domain {pt}",
+                                       key_ast.loc, f"use keys in {pt}")
+                value = self._const_value(val_ast, result, "the table value")
+                for key in itertools.product(*[c[0] for c in cols]):
+                    if key in rows:
+                        raise _err(f"row {_fmt(key)} of table '{d.name}' is given twice", loc,
+                                   "remove one of the rows")
+                    rows[key] = value
+        else:
+            rows = self._csv(d, params, result)
+        if default is None:
+            total = 1
+            for p in params:
+                total *= len(p.values())
+            if len(rows) != total:
+                missing = next(k for k in itertools.product(*[p.values() for p in params]) if k not in rows)
+                raise _err(f"table '{d.name}' has no row for {_fmt(missing)} "
+                           f"({len(rows)} of {total} keys given)", d.loc,
+                           "add the missing rows or an `else` value")
+        t = m.Table(d.name, tuple(params), result, rows, default, d.loc)
+        self.tables[d.name] = t
+        return t
+
+    def _parse_cell(self, text, t):
+        s = text.strip()
+        if isinstance(t, m.IntType):
+            try:
+                return int(s)
+            except ValueError:
+                return None
+        if isinstance(t, m.BoolType):
+            return {"true": True, "false": False, "TRUE": True, "FALSE": False,
+                    "1": True, "0": False}.get(s)
+        return s
+
+    def _csv(self, d: P.TableDecl, params, result) -> dict:
+        path = (self.base_dir / d.file)
+        shown = str(path) if not Path(d.file).is_absolute() else d.file
+        if not path.is_file():
+            raise _err(f"table file \"{d.file}\" not found (looked for {shown})", d.file_loc,
+                       "the path is relative to the model's folder")
+        types = list(params) + [result]
+        rows = {}
+        try:
+            text = path.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise _err(f"cannot read table file \"{d.file}\": {exc}", d.file_loc) from None
+        lines = text.splitlines()
+        if not lines:
+            raise _err(f"table file \"{d.file}\" is empty", d.file_loc,
+                       "give a header row and one row per key")
+        header = [c.strip() for c in lines[0].split(",")]
+        if len(header) != len(types):
+            raise _err(f"the header has {len(header)} columns, expected {len(types)} "
+                       f"({len(params)} parameters and the result)", Location(shown, 1, 1))
+        for lineno, line in enumerate(lines[1:], start=2):
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            cells = line.split(",")
+            if len(cells) != len(types):
+                raise _err(f"row has {len(cells)} columns, expected {len(types)}",
+                           Location(shown, lineno, 1))
+            col = 1
+            values = []
+            for i, (cell, t) in enumerate(zip(cells, types)):
+                v = self._parse_cell(cell, t)
+                if v is None or not _in_domain(v, t):
+                    what = header[i] or f"column {i + 1}"
+                    raise _err(f"{what} = {cell.strip()!r} is outside the domain {t}",
+                               Location(shown, lineno, col + len(cell) - len(cell.lstrip())),
+                               f"table '{d.name}' declared {t} for this column")
+                values.append(v)
+                col += len(cell) + 1
+            key = tuple(values[:-1])
+            if key in rows:
+                raise _err(f"key {_fmt(key)} is given twice", Location(shown, lineno, 1),
+                           "remove one of the rows")
+            rows[key] = values[-1]
+        return rows

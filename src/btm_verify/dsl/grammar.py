@@ -1,0 +1,28 @@
+"""The grammar `bt.lark`, loaded once (LALR(1), contextual lexer), and its keywords."""
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+
+import lark
+from lark import Lark
+
+
+@lru_cache(maxsize=1)
+def lark_parser() -> Lark:
+    """The lark parser for bt.lark; start symbols `start` (a file) and
+    `formula_only` (the text of a quoted formula)."""
+    grammar = (Path(__file__).parent / "bt.lark").read_text()
+    return Lark(grammar, parser="lalr", lexer="contextual", start=["start", "formula_only"],
+                propagate_positions=True, maybe_placeholders=False, cache=True)
+
+
+@lru_cache(maxsize=1)
+def reserved_words() -> frozenset:
+    """Every keyword of the language (they cannot be used as names)."""
+    out = set()
+    for t in lark_parser().terminals:
+        if isinstance(t.pattern, lark.lexer.PatternStr) and re.fullmatch(r"[A-Za-z_]\w*", t.pattern.value):
+            out.add(t.pattern.value)
+    return frozenset(out)
