@@ -211,6 +211,7 @@ class Table:
     rows: dict
     default: Union[int, bool, str, None]
     loc: Location | None = field(default=None, compare=False)
+    source: str | None = field(default=None, compare=False)  # the CSV file the rows came from
 
     def __hash__(self):
         return hash(self.name)

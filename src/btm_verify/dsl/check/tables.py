@@ -64,7 +64,8 @@ class Tables:
                 raise _err(f"table '{d.name}' has no row for {_fmt(missing)} "
                            f"({len(rows)} of {total} keys given)", d.loc,
                            "add the missing rows or an `else` value")
-        t = m.Table(d.name, tuple(params), result, rows, default, d.loc)
+        source = str(self.base_dir / d.file) if d.file else None
+        t = m.Table(d.name, tuple(params), result, rows, default, d.loc, source)
         self.tables[d.name] = t
         return t
 
