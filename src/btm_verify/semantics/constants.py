@@ -1,0 +1,45 @@
+"""The closed sets of words the tool speaks: node statuses and monitor verdicts.
+
+Both are `StrEnum`s, so a member *is* its word: ``Status.SUCCESS == "success"``,
+``str(Status.RUNNING) == "running"``, and a dict keyed by the plain word finds
+the member (the checked model, the IR and generated code keep the words).
+"""
+from __future__ import annotations
+
+from enum import StrEnum
+
+
+class Status(StrEnum):
+    """What a Behavior Tree node returns when ticked.
+
+    SUCCESS, FAILURE and RUNNING are the statuses of a tick (`TICK_STATUSES`);
+    INVALID is py_trees' "not ticked yet", used only by runtime/pytrees_*."""
+
+    SUCCESS = "success"
+    FAILURE = "failure"
+    RUNNING = "running"
+    INVALID = "invalid"
+
+
+TICK_STATUSES: tuple[Status, ...] = (Status.SUCCESS, Status.FAILURE, Status.RUNNING)
+"""The statuses a ticked node can return, in the model's order."""
+
+INVERTED = {Status.SUCCESS: Status.FAILURE, Status.FAILURE: Status.SUCCESS, Status.RUNNING: Status.RUNNING}
+"""What an Inverter makes of its child's status."""
+
+PENDING = "pending"
+"""The state of a OneShot whose child has not completed yet."""
+
+ACTIVE = "active"
+"""The spec function `active(n)`: n was ticked (not a status)."""
+
+
+class Verdict(StrEnum):
+    """A runtime monitor's verdict after a prefix (see monitors/base.py)."""
+
+    SAFE = "safe"
+    UNSAFE = "unsafe"
+    UNKNOWN = "unknown"
+
+
+VERDICTS: tuple[Verdict, ...] = tuple(Verdict)
