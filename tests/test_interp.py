@@ -197,7 +197,8 @@ def _three_children():
 
 @pytest.mark.parametrize("policy,expect0,expect1", [
     ("success_on_all", "failure", "failure"),
-    ("success_on_one", "success", "success"),
+    ("success_on_one", "failure", "failure"),  # py_trees SuccessOnOne: any failure fails
+    ("success_on_one_or_all_fail", "success", "success"),
 ])
 def test_parallel_policies(policy, expect0, expect1):
     it = interp(par("p", *_three_children(), policy=policy))
@@ -215,8 +216,72 @@ def test_parallel_success_on_all_running_and_success():
     it = interp(par("p", check("p1", lit(False)), check("p2", lit(False)), policy="success_on_one"))
     assert it.tick(first(it), {}).statuses["p"] == "failure"
     it = interp(par("p", check("p1", lit(False)), counter_action("p2", lit(True)),
-                    policy="success_on_one"))
+                    policy="success_on_one_or_all_fail"))
     assert it.tick(first(it), {}).statuses["p"] == "running"
+    it = interp(par("p", check("p1", lit(False)), check("p2", lit(False)),
+                    policy="success_on_one_or_all_fail"))
+    assert it.tick(first(it), {}).statuses["p"] == "failure"
+
+
+# --------------------------------------------------------------------------- issue 10 regressions
+
+def _leaf(name, st_):
+    return action(name, ret(f"{name}#0", st_))
+
+
+def test_issue10_success_on_one_success_and_failure_is_failure():
+    it = interp(par("p", _leaf("s", "success"), _leaf("f", "failure"), policy="success_on_one"))
+    assert it.tick(first(it), {}).statuses == {"p": "failure", "s": "success", "f": "failure"}
+
+
+def test_issue10_success_on_one_failure_and_running_is_failure():
+    it = interp(par("p", _leaf("f", "failure"), _leaf("r", "running"), policy="success_on_one"))
+    assert it.tick(first(it), {}).statuses == {"p": "failure", "f": "failure", "r": "running"}
+
+
+def test_issue10_success_on_one_success_and_running_is_success():
+    it = interp(par("p", _leaf("s", "success"), _leaf("r", "running"), policy="success_on_one"))
+    assert it.tick(first(it), {}).statuses["p"] == "success"
+
+
+def test_issue10_finished_parallel_resets_running_memory_sequence():
+    # parallel success_on_all { sequence memory { a1(S); a2(R) }; a3(F) }
+    a1 = action("a1", ret("a1#0", "success"), assign("a1#1", "x", clamp(binop("+", x, lit(1)), 0, 5)))
+    tree = par("p", seq("s", a1, _leaf("a2", "running"), memory=True), _leaf("a3", "failure"))
+    it = interp(tree)
+    r0, r1 = run(it, 2)
+    assert st(r0, "p", "s", "a1", "a2", "a3") == ("failure", "running", "success", "running", "failure")
+    assert r0.next_state.mem("s") == 0  # py_trees: Parallel.stop -> stop(INVALID) on the sequence
+    assert st(r1, "s", "a1", "a2") == ("running", "success", "running")  # a1 runs again
+    assert r1.next_state["x"] == 2
+
+
+def test_issue10_finished_parallel_resets_repeat_count():
+    # parallel success_on_all { a1(F); repeat 2 a2(S) }
+    tree = par("p", _leaf("a1", "failure"), m.Repeat("r", "r", _leaf("a2", "success"), 2))
+    it = interp(tree)
+    r0, r1 = run(it, 2)
+    assert st(r0, "p", "r", "a2") == ("failure", "running", "success")
+    assert r0.next_state.mem("r") == 0
+    assert st(r1, "p", "r", "a2") == ("failure", "running", "success")  # back at 0: running again
+
+
+@pytest.mark.parametrize("target", ["success", "failure"])
+def test_issue10_running_is_x_resets_the_running_child(target):
+    inner = seq("s", _leaf("a1", "success"), _leaf("a2", "running"), memory=True)
+    it = interp(m.Force("f", "f", inner, "running", target))
+    r0, r1 = run(it, 2)
+    assert st(r0, "f", "s", "a2") == (target, "running", "running")
+    assert r0.next_state.mem("s") == 0
+    assert st(r1, "a1", "a2") == ("success", "running")
+
+
+def test_one_shot_keeps_its_latch_when_stopped():
+    one = m.OneShot("o", "o", _leaf("a", "success"))
+    it = interp(par("p", one, _leaf("f", "failure")))
+    r0, r1 = run(it, 2)
+    assert r0.next_state.mem("o") == "success"
+    assert st(r1, "o", "a") == ("success", None)
 
 
 def test_parallel_with_memory_does_not_retick_succeeded_children():
@@ -299,7 +364,7 @@ def test_memory_forgotten_when_not_ticked():
     rep = m.Repeat("r", "r", action("a2"), 3)
     one = m.OneShot("o", "o", action("a3"))
     tree = sel("top", check("c", b), inner)
-    it = interp(par("p", tree, rep, one, policy="success_on_one"))
+    it = interp(par("p", tree, rep, one))
     s0 = first(it)
     r0 = it.tick(s0, {})
     assert r0.next_state.memory_dict() == {"s": 1, "r": 1, "o": "success"}

@@ -17,8 +17,11 @@ One call of `Interpreter.tick` is one tick (`dsl/model.py`, "Tick semantics"):
    was false) and see the tick's stages;
 4. the last stage of each variable is its next value; node memories follow
    `NodeMemory`: kept (updated) iff the node was ticked and returned
-   running, else reset — except OneShot, whose memory changes only when its
-   child completes; monitor states are those after the last `commit`.
+   running and so did every ancestor (a node that finishes stops its running
+   descendants, as py_trees' stop(INVALID) does), else reset — except
+   OneShot, whose memory changes only when it completes; monitor states are
+   those after the last `commit`. docs/semantics.md has the table of every
+   node kind and the py_trees class it follows.
 """
 from __future__ import annotations
 
@@ -296,6 +299,7 @@ class Interpreter:
             t.events.append(Skipped())
         else:
             self._node(self.model.root, t, mem)
+            self._drop_stopped(self.model.root, t, True)
         t.status = None
         self._body(self.model.environment, None, t)
 
@@ -322,6 +326,21 @@ class Interpreter:
         )
 
     # ------------------------------------------------------------------ nodes
+
+    def _drop_stopped(self, node: m.Node, t: _Tick, alive: bool) -> None:
+        """Forget the memory of every node stopped in this tick.
+
+        py_trees: a node that returns success or failure calls `stop` on its
+        children, which `stop(INVALID)`s every child still running and so on
+        down (Parallel.stop, Decorator.stop); that resets their memory. So a
+        node keeps its memory only if it and every ancestor returned running
+        in this tick. OneShot's latched status survives a stop (py_trees'
+        OneShot.terminate ignores INVALID)."""
+        if not alive and node.id in t.new_mem and not isinstance(node, m.OneShot):
+            del t.new_mem[node.id]
+        alive = alive and t.statuses[node.id] == RUNNING
+        for c in m.children(node):
+            self._drop_stopped(c, t, alive)
 
     def _node(self, node: m.Node, t: _Tick, mem: dict) -> str:
         d = self.depth[node.id]
@@ -362,12 +381,7 @@ class Interpreter:
             sts = []
             for i, c in enumerate(node.children):
                 sts.append(SUCCESS if already[i] else self._node(c, t, mem))
-            if node.policy == "success_on_all":
-                res = FAILURE if FAILURE in sts else RUNNING if RUNNING in sts else SUCCESS
-            elif node.policy == "success_on_one":
-                res = SUCCESS if SUCCESS in sts else RUNNING if RUNNING in sts else FAILURE
-            else:
-                raise InternalError(f"interpreter: unknown parallel policy {node.policy!r}")
+            res = parallel_status(node, sts)
             if res == RUNNING and node.memory:
                 t.new_mem[node.id] = tuple(a or s == SUCCESS for a, s in zip(already, sts))
             return res
@@ -465,6 +479,30 @@ class Interpreter:
         t.events.append(MonitorStep(s.monitor, s.mode, before, after, verdict, node, s.id,
                                     kept, tuple(sorted(valuation.items()))))
         self._write(t, s.var, verdict, node, s)
+
+
+def parallel_status(node: m.Parallel, sts: list) -> str:
+    """A parallel's status from its children's (a child skipped by memory counts as success).
+
+    success_on_all / success_on_one / success_on_selected are py_trees'
+    ParallelPolicy classes: failure as soon as any child fails; else success
+    if all / at least one / all selected children succeeded; else running.
+    success_on_one_or_all_fail: success if any succeeds, else running if any
+    runs, else failure."""
+    policy = node.policy
+    if policy == "success_on_one_or_all_fail":
+        return SUCCESS if SUCCESS in sts else RUNNING if RUNNING in sts else FAILURE
+    if FAILURE in sts:
+        return FAILURE
+    if policy == "success_on_all":
+        done = all(s == SUCCESS for s in sts)
+    elif policy == "success_on_one":
+        done = SUCCESS in sts
+    elif policy == "success_on_selected":
+        done = all(sts[i] == SUCCESS for i in node.selected)
+    else:
+        raise InternalError(f"interpreter: unknown parallel policy {policy!r}")
+    return SUCCESS if done else RUNNING
 
 
 def replay(interp: Interpreter, initial_state: State, choices_per_tick) -> list[TickResult]:
