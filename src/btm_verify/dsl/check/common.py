@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from ...errors import BtmError
+from ...semantics import in_domain
 from .. import model as m
 
 BUILTIN_FUNCS = {"min", "max", "abs", "clamp"}
@@ -53,22 +54,7 @@ def _fmt(v) -> str:
 
 
 def _in_domain(value, t) -> bool:
-    if isinstance(t, m.IntType):
-        return isinstance(value, int) and not isinstance(value, bool) and t.lo <= value <= t.hi
-    if isinstance(t, m.BoolType):
-        return isinstance(value, bool)
-    if isinstance(t, m.EnumType):
-        return isinstance(value, str) and value in t.members
-    return False
-
-
-def _trunc_div(a: int, b: int) -> int:
-    q = abs(a) // abs(b)
-    return q if (a >= 0) == (b > 0) else -q
-
-
-def _c_mod(a: int, b: int) -> int:
-    return a - b * _trunc_div(a, b)
+    return in_domain(t, value)
 
 
 class Ctx:

@@ -11,8 +11,8 @@ import difflib
 
 from .. import ast_nodes as P
 from .. import model as m
-from .common import (BUILTIN_FUNCS, CONST_CTX, STATUS_FUNCS, Ctx, _a, _c_mod, _err, _kind, _tname,
-                     _trunc_div, _value_type)
+from ...semantics import BOOL_RESULT, apply_binary, apply_unary, intervals
+from .common import BUILTIN_FUNCS, CONST_CTX, STATUS_FUNCS, Ctx, _a, _err, _kind, _tname, _value_type
 
 
 class Expressions:
@@ -190,21 +190,11 @@ class Expressions:
         return self._unary("neg", e, ast.loc)
 
     def _unary(self, op, e, loc):
-        t = e.type
-        if op == "neg":
-            nt = m.IntType(-t.hi, -t.lo)
-            if isinstance(e, m.Lit):
-                return m.Lit(-e.value, nt, loc)
-        else:  # abs
-            if t.lo >= 0:
-                nt = t
-            elif t.hi <= 0:
-                nt = m.IntType(-t.hi, -t.lo)
-            else:
-                nt = m.IntType(0, max(-t.lo, t.hi))
-            if isinstance(e, m.Lit):
-                return m.Lit(abs(e.value), m.IntType(abs(e.value), abs(e.value)), loc)
-        return m.Unary(op, e, nt, loc)
+        """`neg`/`abs` of an integer expression, folded on a literal."""
+        if isinstance(e, m.Lit):
+            v = apply_unary(op, e.value)
+            return m.Lit(v, m.IntType(v, v), loc)
+        return m.Unary(op, e, m.IntType(*intervals.UNARY[op]((e.type.lo, e.type.hi))), loc)
 
     def _e_PathE(self, ast, ctx):
         raise _err("CTL path quantifier outside a `ctl` spec", ast.loc,
@@ -230,52 +220,21 @@ class Expressions:
         return self._binary(op, a, b, ast.loc)
 
     def _binary(self, op, a, b, loc):
-        if op in ("and", "or", "implies", "iff", "==", "!=", "<", "<=", ">", ">="):
+        """`a op b`, folded when both are literals; an integer result's type is
+        its interval. A divisor whose interval contains 0 is an error."""
+        if op in BOOL_RESULT:
             if isinstance(a, m.Lit) and isinstance(b, m.Lit):
-                x, y = a.value, b.value
-                v = {"and": lambda: x and y, "or": lambda: x or y,
-                     "implies": lambda: (not x) or y, "iff": lambda: x == y,
-                     "==": lambda: x == y, "!=": lambda: x != y, "<": lambda: x < y,
-                     "<=": lambda: x <= y, ">": lambda: x > y, ">=": lambda: x >= y}[op]()
-                return m.Lit(bool(v), m.BOOL, loc)
+                return m.Lit(bool(apply_binary(op, a.value, b.value)), m.BOOL, loc)
             return m.Binary(op, a, b, m.BOOL, loc)
         s, t = a.type, b.type
-        if op == "+":
-            nt = (s.lo + t.lo, s.hi + t.hi)
-        elif op == "-":
-            nt = (s.lo - t.hi, s.hi - t.lo)
-        elif op == "*":
-            c = [s.lo * t.lo, s.lo * t.hi, s.hi * t.lo, s.hi * t.hi]
-            nt = (min(c), max(c))
-        elif op in ("div", "mod"):
-            if t.lo <= 0 <= t.hi:
-                what = "the divisor is 0" if t.lo == t.hi == 0 else f"the divisor ranges over {t}, which contains 0"
-                raise _err(f"division by zero possible in '{op}': {what}", loc,
-                           "make sure the divisor cannot be 0, e.g. max(d, 1)")
-            if op == "div":
-                c = [_trunc_div(x, y) for x in (s.lo, s.hi) for y in (t.lo, t.hi)]
-                nt = (min(c), max(c))
-            else:
-                mm = max(abs(t.lo), abs(t.hi)) - 1
-                if s.lo >= 0:
-                    nt = (0, min(s.hi, mm))
-                elif s.hi <= 0:
-                    nt = (max(s.lo, -mm), 0)
-                else:
-                    nt = (max(s.lo, -mm), min(s.hi, mm))
-        elif op == "min":
-            nt = (min(s.lo, t.lo), min(s.hi, t.hi))
-        elif op == "max":
-            nt = (max(s.lo, t.lo), max(s.hi, t.hi))
-        else:  # pragma: no cover
-            raise AssertionError(op)
+        if op in ("div", "mod") and intervals.contains_zero((t.lo, t.hi)):
+            what = "the divisor is 0" if t.lo == t.hi == 0 else f"the divisor ranges over {t}, which contains 0"
+            raise _err(f"division by zero possible in '{op}': {what}", loc,
+                       "make sure the divisor cannot be 0, e.g. max(d, 1)")
         if isinstance(a, m.Lit) and isinstance(b, m.Lit):
-            x, y = a.value, b.value
-            v = {"+": x + y, "-": x - y, "*": x * y, "min": min(x, y), "max": max(x, y),
-                 "div": _trunc_div(x, y) if op == "div" else 0,
-                 "mod": _c_mod(x, y) if op == "mod" else 0}[op]
+            v = apply_binary(op, a.value, b.value)
             return m.Lit(v, m.IntType(v, v), loc)
-        return m.Binary(op, a, b, m.IntType(*nt), loc)
+        return m.Binary(op, a, b, m.IntType(*intervals.binary(op, (s.lo, s.hi), (t.lo, t.hi))), loc)
 
     def _join(self, a, b, loc, what):
         if not self._compatible(a, b):
