@@ -7,6 +7,7 @@ from ...errors import Location
 from .. import ast_nodes as P
 from .. import model as m
 from .common import Ctx, _err
+from .conditionals import Conditionals
 from .exprs import Expressions
 from .formulas import Formulas
 from .scopes import Scopes
@@ -16,7 +17,7 @@ from .tables import Tables
 from .tree import Tree
 
 
-class Checker(Scopes, Sets, Expressions, Tables, Formulas, Statements, Tree):
+class Checker(Scopes, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree):
     """One checker run over one `ModelAst`; the parts are mixins sharing the
     state that `Scopes.__init__` sets up."""
 

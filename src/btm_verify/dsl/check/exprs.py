@@ -12,7 +12,7 @@ import difflib
 from .. import ast_nodes as P
 from .. import model as m
 from ...semantics import BOOL_RESULT, apply_binary, apply_unary, intervals
-from .common import BUILTIN_FUNCS, CONST_CTX, STATUS_FUNCS, Ctx, _a, _err, _kind, _tname, _value_type
+from .common import BUILTIN_FUNCS, STATUS_FUNCS, Ctx, _a, _err, _kind, _tname, _value_type
 
 
 class Expressions:
@@ -235,99 +235,3 @@ class Expressions:
             v = apply_binary(op, a.value, b.value)
             return m.Lit(v, m.IntType(v, v), loc)
         return m.Binary(op, a, b, m.IntType(*intervals.binary(op, (s.lo, s.hi), (t.lo, t.hi))), loc)
-
-    def _join(self, a, b, loc, what):
-        if not self._compatible(a, b):
-            raise _err(f"the branches of {what} have different types: {_tname(a)} and {_tname(b)}",
-                       loc, "give every branch the same type")
-        if isinstance(a, m.IntType):
-            return m.IntType(min(a.lo, b.lo), max(a.hi, b.hi))
-        if isinstance(a, m.EnumType) and a != b:
-            raise _err(f"the branches of {what} mix {a.name} and {b.name} values", loc)
-        return a
-
-    def _ite(self, c, t, e, loc, what):
-        typ = self._join(t.type, e.type, loc, what)
-        if isinstance(c, m.Lit):
-            return t if c.value else e
-        return m.Ite(c, t, e, typ, loc)
-
-    def _e_IteE(self, ast, ctx):
-        c = self._bool(ast.cond, ctx)
-        t = self._expr(ast.then, ctx)
-        e = self._expr(ast.other, ctx)
-        return self._ite(c, t, e, ast.loc, "if-then-else")
-
-    def _e_CaseE(self, ast, ctx):
-        arms = []  # (cond Expr | None, value Expr, loc)
-        subject = None
-        if ast.subject is not None:
-            subject = self._expr(ast.subject, ctx)
-            if isinstance(subject.type, m.TupleType):
-                raise _err("case on a tuple is not supported", ast.subject.loc)
-        covered = set()
-        for items, value_ast, loc in ast.arms:
-            if subject is None:
-                if len(items) != 1 or isinstance(items[0], P.RangeE):
-                    raise _err("a guard case arm has one condition", loc,
-                               "write `case { cond: value, …, else: value }`")
-                cond = self._bool(items[0], ctx)
-            else:
-                vals = []
-                for it in items:
-                    if isinstance(it, P.RangeE):
-                        vals.extend(self._set_column(it)[0])
-                        if not isinstance(subject.type, m.IntType):
-                            raise _err(f"a range cannot match {_tname(subject.type)}", it.loc)
-                    else:
-                        e = self._expr(it, CONST_CTX)
-                        if not self._compatible(e.type, subject.type):
-                            raise _err(f"case value is {_tname(e.type)} but the subject is "
-                                       f"{_tname(subject.type)}", it.loc)
-                        if isinstance(subject.type, m.EnumType) and e.type != subject.type:
-                            raise _err(f"'{e.value}' is not a {subject.type.name} value", it.loc)
-                        vals.append(e.value)
-                covered.update(vals)
-                if len(vals) == 1:
-                    cond = self._binary("==", subject, m.Lit(vals[0], _value_type(vals[0]) if not isinstance(vals[0], str) else subject.type, loc), loc)
-                else:
-                    cond = m.InSet((subject,), frozenset((v,) for v in vals), loc=loc)
-                    if isinstance(subject, m.Lit):
-                        cond = m.Lit(subject.value in vals, m.BOOL, loc)
-            arms.append((cond, self._expr(value_ast, ctx), loc))
-        if ast.other is not None:
-            acc = self._expr(ast.other, ctx)
-        else:
-            exhaustive = subject is not None and not isinstance(subject.type, m.TupleType) and \
-                set(subject.type.values()) <= covered
-            if not exhaustive and not (arms and isinstance(arms[-1][0], m.Lit) and arms[-1][0].value):
-                raise _err("case without `else` does not cover every value", ast.loc,
-                           "add `else: value` as the last arm")
-            cond, acc, _ = arms.pop()
-        for cond, value, loc in reversed(arms):
-            acc = self._ite(cond, value, acc, loc, "case")
-        return acc
-
-    def _e_TupleE(self, ast, ctx):
-        raise _err("a tuple can only stand on the left of `in` or as a table key", ast.loc,
-                   "write `(a, b) in SET`")
-
-    def _e_InE(self, ast, ctx):
-        lhs = ast.lhs.items if isinstance(ast.lhs, P.TupleE) else [ast.lhs]
-        es = []
-        for it in lhs:
-            if isinstance(it, P.RangeE):
-                raise _err("a range on the left of `in`", it.loc, "ranges go on the right of `in`")
-            es.append(self._expr(it, ctx))
-        members, arity, kinds = self._set(ast.rhs)
-        if arity is not None and arity != len(es):
-            raise _err(f"`in` compares a {len(es)}-tuple with a set of {arity}-tuples", ast.loc,
-                       "the tuple on the left needs as many components as the set's elements")
-        if kinds:
-            for i, (e, k) in enumerate(zip(es, kinds)):
-                if _kind(e.type) != k:
-                    raise _err(f"component {i + 1} of `in` is {_tname(e.type)} but the set holds {k} values",
-                               lhs[i].loc)
-        if all(isinstance(e, m.Lit) for e in es):
-            return m.Lit(tuple(e.value for e in es) in members, m.BOOL, ast.loc)
-        return m.InSet(tuple(es), members, loc=ast.loc)

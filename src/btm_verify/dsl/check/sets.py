@@ -1,11 +1,11 @@
-"""Constant sets: `{a, b..c, (x, 0..3)}`, ranges and named set constants."""
+"""Constant sets (`{a, b..c, (x, 0..3)}`, ranges, named set constants) and `in`."""
 from __future__ import annotations
 
 import itertools
 
 from .. import ast_nodes as P
 from .. import model as m
-from .common import CONST_CTX, _err, _kind, _value_type
+from .common import CONST_CTX, _err, _kind, _tname, _value_type
 
 
 class Sets:
@@ -70,3 +70,27 @@ class Sets:
                         raise _err(f"set mixes {k1} and {k2} values in component {i + 1}", item.loc)
             members.update(rows)
         return frozenset(members), arity, tuple(kinds) if kinds else None
+
+    def _e_TupleE(self, ast, ctx):
+        raise _err("a tuple can only stand on the left of `in` or as a table key", ast.loc,
+                   "write `(a, b) in SET`")
+
+    def _e_InE(self, ast, ctx):
+        lhs = ast.lhs.items if isinstance(ast.lhs, P.TupleE) else [ast.lhs]
+        es = []
+        for it in lhs:
+            if isinstance(it, P.RangeE):
+                raise _err("a range on the left of `in`", it.loc, "ranges go on the right of `in`")
+            es.append(self._expr(it, ctx))
+        members, arity, kinds = self._set(ast.rhs)
+        if arity is not None and arity != len(es):
+            raise _err(f"`in` compares a {len(es)}-tuple with a set of {arity}-tuples", ast.loc,
+                       "the tuple on the left needs as many components as the set's elements")
+        if kinds:
+            for i, (e, k) in enumerate(zip(es, kinds)):
+                if _kind(e.type) != k:
+                    raise _err(f"component {i + 1} of `in` is {_tname(e.type)} but the set holds {k} values",
+                               lhs[i].loc)
+        if all(isinstance(e, m.Lit) for e in es):
+            return m.Lit(tuple(e.value for e in es) in members, m.BOOL, ast.loc)
+        return m.InSet(tuple(es), members, loc=ast.loc)
