@@ -1,0 +1,73 @@
+"""An AIGER verification problem: the IR of a model, one .aig per spec, traces back.
+
+`AigerProblem(ts)` bit-blasts the transition system once (blast.py). For an
+invariant spec, `write(spec, path)` writes a binary AIGER file with the single
+output ``bad`` (cone of influence only); for `G F p` the liveness-to-safety
+product of liveness.py. `decode(spec, witness)` reads the witness ABC wrote,
+simulates the AIG from reset with its inputs and returns an engine
+:class:`~btm_verify.engines.results.Trace` whose states hold every symbol of
+the IR provenance map, exactly like a NuSMV trace. This object is what
+engines/abc.py receives (it never sees the IR itself).
+"""
+from __future__ import annotations
+
+import time
+
+from ..engines.results import Trace
+from ..errors import EngineError
+from ..ir.ts import TransitionSystem
+from .blast import Blaster
+from .builder import value
+from .witness import parse_witness
+
+
+class AigerProblem:
+    def __init__(self, ts: TransitionSystem):
+        t0 = time.monotonic()
+        self.ts = ts
+        self.blaster = Blaster(ts)
+        self.specs = {p.name: p for p in ts.specs}
+        self._outputs: dict[str, tuple] = {}  # spec -> (bad literal, loop info or None)
+        self._maps: dict[str, object] = {}
+        self.build_seconds = time.monotonic() - t0
+
+    def supports(self, name: str) -> bool:
+        p = self.specs.get(name)
+        return p is not None and p.kind == "invariant"
+
+    def _output(self, name: str):
+        if name not in self._outputs:
+            p = self.specs[name]
+            if p.kind != "invariant":
+                from .liveness import liveness_output
+                self._outputs[name] = liveness_output(self.blaster, p)
+            else:
+                self._outputs[name] = (self.blaster.bad(p.expr), None)
+        return self._outputs[name]
+
+    def write(self, name: str, path) -> dict:
+        """Write the .aig of spec `name`; return its size (inputs, latches, ands)."""
+        bad, _ = self._output(name)
+        m = self.blaster.g.write_aig(path, [(f"bad_{name}", bad)], comment=f"btm-verify {self.ts.name} {name}")
+        self._maps[name] = m
+        return {"inputs": len(m.inputs), "latches": len(m.latches), "ands": m.n_ands}
+
+    def decode(self, name: str, witness_text: str, frames: int | None = None) -> Trace:
+        """The engine trace of ABC's witness for spec `name` (checked on the AIG)."""
+        m = self._maps[name]
+        bad, loop = self._output(name)
+        frames_in = parse_witness(witness_text, len(m.inputs), len(m.latches), frames)
+        inputs = [{m.inputs[i]: bit for i, bit in enumerate(f)} for f in frames_in]
+        names = [s for s in self.ts.provenance if s in self.blaster.decls]
+        for s in names:  # build every symbol before simulating
+            self.blaster.symbol_value(s)
+        frames = self.blaster.g.simulate(inputs)
+        if not frames or not value(frames[-1], bad):
+            raise EngineError(f"ABC's counterexample for {name} does not reach the bad state "
+                              f"when replayed on the AIG ({len(frames)} frames)")
+        states = [{s: self.blaster.decode(s, f) for s in names} for f in frames]
+        loop_start = None
+        if loop is not None:
+            states, loop_start = loop.cut(frames, states)
+        return Trace(states=states, inputs=[{} for _ in states[1:]], loop_start=loop_start,
+                     description="ABC counterexample")
