@@ -492,7 +492,8 @@ class _Gen:
                 return m.Sequence(nid, nid, ch, mem)
             if kind == "selector":
                 return m.Selector(nid, nid, ch, mem)
-            return m.Parallel(nid, nid, ch, r.choice(["success_on_all", "success_on_one"]), mem)
+            return m.Parallel(nid, nid, ch, r.choice(["success_on_all", "success_on_one",
+                                                      "success_on_one_or_all_fail"]), mem)
         child = self.node(depth + 1)
         if kind == "inverter":
             return m.Inverter(nid, nid, child)
@@ -602,3 +603,131 @@ def random_case(seed: int, *, with_monitors: bool = True, max_depth: int = 3,
 
 def random_model(seed: int, **kw) -> m.Model:
     return random_case(seed, **kw).model
+
+
+# --------------------------------------------------------------------------- py_trees oracle trees
+
+@dataclass
+class OracleCase:
+    """A random tree whose leaves follow a per-tick script (tests/test_pytrees_oracle.py).
+
+    Leaves read only the tick counter `t` (0..ticks, an environment variable
+    that the environment advances, saturating at `ticks`): leaf `id` returns
+    ``scripts[id][t]`` in tick t (checks: success/failure only). So the model
+    is deterministic and the same tree with the same scripts runs on py_trees."""
+
+    seed: int
+    ticks: int
+    model: m.Model
+    scripts: dict  # leaf id -> tuple of statuses, one per tick
+
+
+# node kind -> relative weight in oracle trees (composites get children, decorators one child)
+ORACLE_KINDS = {
+    "sequence": 3, "sequence_memory": 3, "selector": 3, "selector_memory": 3,
+    "parallel_all": 2, "parallel_all_memory": 2, "parallel_one": 2, "parallel_one_or_all_fail": 1,
+    "inverter": 1, "force": 3, "repeat": 2, "one_shot": 2,
+}
+# the kinds py_trees has a class for (the others are btm-verify's own)
+ORACLE_PYTREES_KINDS = frozenset(ORACLE_KINDS) - {"parallel_one_or_all_fail"}
+
+TICK_T = "t"
+
+
+class _OracleGen:
+    def __init__(self, rng: random.Random, ticks: int, prefix: str, kinds: dict, max_nodes: int):
+        self.r, self.ticks, self.prefix = rng, ticks, prefix
+        self.kinds = kinds
+        self.max_nodes = max_nodes
+        self.n = 0
+        self.scripts: dict = {}
+        self.tvar = m.Var(TICK_T, m.IntType(0, ticks))
+
+    def new_id(self, kind):
+        self.n += 1
+        return f"{self.prefix}{kind}{self.n}"
+
+    def script(self, statuses):
+        """Statuses per tick, sticky: long runs of running, some flips."""
+        r = self.r
+        weights = [r.random() + 0.2 for _ in statuses]
+        cur = r.choices(statuses, weights)[0]
+        out = []
+        for _ in range(self.ticks):
+            if r.random() < 0.45:
+                cur = r.choices(statuses, weights)[0]
+            out.append(cur)
+        return tuple(out)
+
+    def by_tick(self, values):
+        """`if t == 0 then v0 else if t == 1 then v1 ... else v_last` (status literals)."""
+        e = lit(values[-1])
+        for k in range(len(values) - 2, -1, -1):
+            e = m.Ite(binop("==", self.tvar, lit(k)), lit(values[k]), e, m.STATUS)
+        return e
+
+    def leaf(self):
+        if self.r.random() < 0.25:
+            nid = self.new_id("c")
+            sc = self.script(("success", "failure"))
+            self.scripts[nid] = sc
+            holds = {k for k, s in enumerate(sc) if s == "success"}
+            cond = m.InSet((self.tvar,), frozenset((k,) for k in holds)) if holds else lit(False)
+            return m.Check(nid, nid, cond, True)
+        nid = self.new_id("a")
+        sc = self.script(STATUSES)
+        self.scripts[nid] = sc
+        return m.Action(nid, nid, (m.Return(f"{nid}#0", self.by_tick(sc)),))
+
+    def node(self, depth):
+        r = self.r
+        if depth >= 4 or (depth > 0 and r.random() < 0.3) or self.n >= self.max_nodes:
+            return self.leaf()
+        names = sorted(self.kinds)
+        kind = r.choices(names, [self.kinds[k] for k in names])[0]
+        nid = self.new_id(kind.split("_")[0][:3])
+        return oracle_node(kind, nid, self, depth)
+
+    def children(self, depth, lo=1, hi=3):
+        return tuple(self.node(depth + 1) for _ in range(self.r.randint(lo, hi)))
+
+
+def oracle_node(kind, nid, g: _OracleGen, depth):
+    """One node of `kind` (an ORACLE_KINDS key) with random children/parameters."""
+    r = g.r
+    if kind.startswith(("sequence", "selector")):
+        cls = m.Sequence if kind.startswith("sequence") else m.Selector
+        return cls(nid, nid, g.children(depth), kind.endswith("_memory"))
+    if kind.startswith("parallel"):
+        policy = {"parallel_all": "success_on_all", "parallel_all_memory": "success_on_all",
+                  "parallel_one": "success_on_one",
+                  "parallel_one_or_all_fail": "success_on_one_or_all_fail"}[kind]
+        return m.Parallel(nid, nid, g.children(depth, 2, 3), policy, kind.endswith("_memory"))
+    child = g.node(depth + 1)
+    if kind == "inverter":
+        return m.Inverter(nid, nid, child)
+    if kind == "force":
+        src, dst = r.sample(STATUSES, 2)
+        return m.Force(nid, nid, child, src, dst)
+    if kind == "repeat":
+        return m.Repeat(nid, nid, child, r.randint(1, 3))
+    if kind == "one_shot":
+        return m.OneShot(nid, nid, child)
+    raise ValueError(f"unknown oracle kind {kind!r}")
+
+
+def oracle_case(seed: int, ticks: int = 8, *, prefix: str = "", kinds: dict | None = None,
+                max_nodes: int = 14) -> OracleCase:
+    """A random scripted tree (deterministic in `seed`); node ids start with `prefix`."""
+    rng = random.Random(f"oracle/{seed}")
+    g = _OracleGen(rng, ticks, prefix, kinds or ORACLE_KINDS, max_nodes)
+    root = g.node(0)
+    return OracleCase(seed, ticks, oracle_model(root, ticks, f"oracle{seed}"), g.scripts)
+
+
+def oracle_model(root, ticks: int, name: str, specs=()) -> m.Model:
+    """The model around an oracle tree: `t` counts ticks (saturating at `ticks`)."""
+    tt = m.IntType(0, ticks)
+    tv = m.Var(TICK_T, tt)
+    step = m.Assign("env#0", TICK_T, clamp(binop("+", tv, lit(1)), 0, ticks))
+    return make_model(root, [(TICK_T, tt, 0, True)], environment=[step], specs=specs, name=name)
