@@ -8,6 +8,15 @@ from pathlib import Path
 import lark
 from lark import Lark
 
+_OPS = {"!": "not", "&&": "and", "||": "or", "->": "implies", "<->": "iff", "[]": "G", "<>": "F", "V": "R"}
+
+
+def op_word(tok) -> str:
+    """The normalised word of an operator token (or a one-token rule):
+    `!`→not, `&&`→and, `||`→or, `->`→implies, `<->`→iff, `[]`→G, `<>`→F, `V`→R."""
+    s = str(tok.children[0]) if isinstance(tok, lark.Tree) else str(tok)
+    return _OPS.get(s, s)
+
 
 @lru_cache(maxsize=1)
 def lark_parser() -> Lark:

@@ -1,0 +1,94 @@
+"""Transformer rules for statements and trees."""
+from __future__ import annotations
+
+import lark
+from lark import Token, v_args
+
+from ..errors import BtmError
+from .ast_nodes import (Name, Num, SAssign, SChoose, SIf, SMonitor, SReturn, SubtreeDecl,
+                        TComposite, TDecorator, TRef, TreeDecl)
+from .grammar import op_word as _op
+
+
+class BehaviourRules:
+    """Part of `parser._ToAst` (uses its `_loc`)."""
+
+    # ----- statements
+    def block(self, ch):
+        return list(ch)
+
+    @v_args(meta=True)
+    def assign(self, meta, ch):
+        return SAssign(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def choose(self, meta, ch):
+        return SChoose(str(ch[0]), ch[1] if len(ch) > 1 else None, self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def monitor_stmt(self, meta, ch):
+        policy = _op(ch[3]) if len(ch) > 3 else None
+        return SMonitor(str(ch[0]), _op(ch[1]), str(ch[2]), policy, self._loc(ch[2]), self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def if_stmt(self, meta, ch):
+        other = ch[2] if len(ch) > 2 else []
+        if isinstance(other, SIf):
+            other = [other]
+        return SIf(ch[0], ch[1], other, self._loc(meta))
+
+    @v_args(meta=True)
+    def return_stmt(self, meta, ch):
+        return SReturn(ch[0], self._loc(meta))
+
+    # ----- trees
+    @v_args(meta=True)
+    def tree_decl(self, meta, ch):
+        return TreeDecl(ch[0], self._loc(meta))
+
+    @v_args(meta=True)
+    def subtree_decl(self, meta, ch):
+        return SubtreeDecl(str(ch[0]), ch[1], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def composite(self, meta, ch):
+        kind = _op(ch[0])
+        kind = "selector" if kind == "fallback" else kind
+        mods, name, kids = [], None, []
+        for c in ch[1:]:
+            if isinstance(c, lark.Tree) and c.data == "comp_mod":
+                mods.append((str(c.children[0]), self._loc(c.children[0])))
+            elif isinstance(c, Token) and c.type == "NAME":
+                if name is not None:
+                    raise BtmError(f"{kind} has two names, '{name}' and '{c}'", self._loc(c),
+                                   "a composite has at most one name: `sequence NAME { … }`")
+                name = str(c)
+            else:
+                kids.append(c)
+        return TComposite(kind, mods, name, kids, self._loc(meta))
+
+    @v_args(meta=True)
+    def inverter(self, meta, ch):
+        return TDecorator("inverter", ch[0], None, self._loc(meta))
+
+    @v_args(meta=True)
+    def tnot(self, meta, ch):
+        return TDecorator("not", ch[0], None, self._loc(meta))
+
+    @v_args(meta=True)
+    def force(self, meta, ch):
+        return TDecorator("force", ch[1], _op(ch[0]), self._loc(meta))
+
+    @v_args(meta=True)
+    def repeat(self, meta, ch):
+        tok = ch[0]
+        arg = Num(int(tok), self._loc(tok)) if tok.type == "INT" else Name(str(tok), self._loc(tok))
+        return TDecorator("repeat", ch[1], arg, self._loc(meta))
+
+    @v_args(meta=True)
+    def one_shot(self, meta, ch):
+        return TDecorator("one_shot", ch[0], None, self._loc(meta))
+
+    @v_args(meta=True)
+    def tref(self, meta, ch):
+        return TRef(str(ch[0]), self._loc(ch[0]))
