@@ -31,6 +31,7 @@ from typing import Hashable, Union
 
 from ..errors import Location
 from ..ltl.formula import Formula
+from ..semantics import ExprVisitor
 
 # --------------------------------------------------------------------------- types
 
@@ -177,6 +178,56 @@ class NodeStatus(Expr):
     node: str
     type: Type = BOOL
     loc: Location | None = field(default=None, compare=False)
+
+
+class VariablesRead(ExprVisitor):
+    """The one "which variables does this read" walker over model expressions.
+
+    `vars` maps each variable read to its first `Var`, in order of first
+    appearance; table arguments are read, node-status atoms read no variable.
+    Subclasses override `visit_TableCall` / `visit_NodeStatus` to treat those
+    differently (as opaque inputs, or as an error)."""
+
+    def __init__(self):
+        self.vars: dict = {}
+
+    def visit_Lit(self, e):
+        pass
+
+    def visit_Var(self, e):
+        self.vars.setdefault(e.name, e)
+
+    def visit_Unary(self, e):
+        self.visit(e.arg)
+
+    def visit_Binary(self, e):
+        self.visit(e.left)
+        self.visit(e.right)
+
+    def visit_Ite(self, e):
+        self.visit(e.cond)
+        self.visit(e.then)
+        self.visit(e.other)
+
+    def visit_InSet(self, e):
+        for x in e.elems:
+            self.visit(x)
+
+    def visit_TableCall(self, e):
+        for x in e.args:
+            self.visit(x)
+
+    def visit_NodeStatus(self, e):
+        pass
+
+
+def variables_read(*exprs) -> dict:
+    """Variable name -> its first `Var`, over every expression (None ignored)."""
+    v = VariablesRead()
+    for e in exprs:
+        if e is not None:
+            v.visit(e)
+    return v.vars
 
 
 # --------------------------------------------------------------------------- declarations

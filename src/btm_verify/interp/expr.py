@@ -13,41 +13,16 @@ from __future__ import annotations
 from typing import Callable
 
 from ..dsl import model as m
-from ..errors import BtmError, InternalError
+from ..errors import InternalError
+from ..semantics import BINARY_OPS, EvalError, c_div, c_mod
+from ..semantics import in_domain as _in_domain
 
 
-class EvalError(BtmError):
-    """A run-time fault of the model: division by zero, a value out of its
-    variable's domain, a table key without a row."""
+# The operators are the shared ones (semantics/); the interpreter keeps its own
+# copy of the tree semantics only.
+div_trunc, mod_trunc = c_div, c_mod
 
-
-def div_trunc(a: int, b: int) -> int:
-    if b == 0:
-        raise EvalError("division by zero")
-    q = abs(a) // abs(b)
-    return q if (a >= 0) == (b > 0) or a == 0 else -q
-
-
-def mod_trunc(a: int, b: int) -> int:
-    return a - b * div_trunc(a, b)
-
-
-_INT_OPS = {
-    "+": lambda a, b: a + b,
-    "-": lambda a, b: a - b,
-    "*": lambda a, b: a * b,
-    "div": div_trunc,
-    "mod": mod_trunc,
-    "min": min,
-    "max": max,
-    "==": lambda a, b: a == b,
-    "!=": lambda a, b: a != b,
-    "<": lambda a, b: a < b,
-    "<=": lambda a, b: a <= b,
-    ">": lambda a, b: a > b,
-    ">=": lambda a, b: a >= b,
-    "iff": lambda a, b: a == b,
-}
+_INT_OPS = {o.symbol: o.fn for o in BINARY_OPS if o.symbol not in ("and", "or", "implies")}
 
 Fn = Callable[[dict, dict], object]
 
@@ -139,10 +114,5 @@ def evaluate(e: m.Expr, values: dict, statuses: dict | None = None, tables: dict
 
 
 def in_domain(t: m.Type, v) -> bool:
-    if isinstance(t, m.IntType):
-        return isinstance(v, int) and not isinstance(v, bool) and t.lo <= v <= t.hi
-    if isinstance(t, m.BoolType):
-        return isinstance(v, bool)
-    if isinstance(t, m.EnumType):
-        return v in t.members
-    return True
+    """v is a value of t (semantics.in_domain)."""
+    return _in_domain(t, v)

@@ -33,10 +33,11 @@ from ..dsl import model as m
 from ..errors import BtmError, InternalError
 from .events import (Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped,
                      TickResult, Write)
+from ..semantics import Status
 from .expr import EvalError, compile_expr, in_domain
 from .state import State
 
-SUCCESS, FAILURE, RUNNING = "success", "failure", "running"
+SUCCESS, FAILURE, RUNNING = Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value
 
 
 class MissingChoice(BtmError):

@@ -9,11 +9,12 @@ from rich.console import Console
 from rich.text import Text
 
 from ..dsl import model as m
+from ..semantics import Status, Verdict
 from .events import Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped, TickResult, Write
 
-STATUS_STYLE = {"success": "green", "failure": "red", "running": "yellow"}
-STATUS_MARK = {"success": "✓", "failure": "✗", "running": "…"}
-VERDICT_STYLE = {"safe": "green", "unsafe": "bold red", "unknown": "dim"}
+STATUS_STYLE = {Status.SUCCESS: "green", Status.FAILURE: "red", Status.RUNNING: "yellow"}
+STATUS_MARK = {Status.SUCCESS: "✓", Status.FAILURE: "✗", Status.RUNNING: "…"}
+VERDICT_STYLE = {Verdict.SAFE: "green", Verdict.UNSAFE: "bold red", Verdict.UNKNOWN: "dim"}
 
 
 def fmt_value(v) -> str:

@@ -13,32 +13,17 @@
 from __future__ import annotations
 
 from ..dsl import model as M
+from ..semantics import INVERTED, TICK_STATUSES, Status
 
-S, F, R = "success", "failure", "running"
-ALL = frozenset((S, F, R))
+S, F, R = Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value  # plain strs (IR constants)
+ALL = frozenset(s.value for s in TICK_STATUSES)
 
 
 def expr_vars(e, out: set | None = None) -> set:
-    """Model variables an Expr reads."""
+    """Model variables an Expr reads (adds them to `out` when given)."""
     if out is None:
         out = set()
-    if isinstance(e, M.Var):
-        out.add(e.name)
-    elif isinstance(e, M.Unary):
-        expr_vars(e.arg, out)
-    elif isinstance(e, M.Binary):
-        expr_vars(e.left, out)
-        expr_vars(e.right, out)
-    elif isinstance(e, M.Ite):
-        expr_vars(e.cond, out)
-        expr_vars(e.then, out)
-        expr_vars(e.other, out)
-    elif isinstance(e, (M.InSet,)):
-        for x in e.elems:
-            expr_vars(x, out)
-    elif isinstance(e, M.TableCall):
-        for x in e.args:
-            expr_vars(x, out)
+    out.update(M.variables_read(e))
     return out
 
 
@@ -122,7 +107,7 @@ def possible_statuses(root) -> dict:
             p = frozenset(p)
         elif isinstance(n, M.Inverter):
             c = go(n.child)
-            p = frozenset({S: F, F: S, R: R}[x] for x in c)
+            p = frozenset(INVERTED[x] for x in c)
         elif isinstance(n, M.Force):
             c = go(n.child)
             p = frozenset(n.target if x == n.source else x for x in c)

@@ -27,6 +27,7 @@ from ..dsl import model as M
 from ..errors import BtmError, InternalError
 from ..ltl import formula as L
 from ..monitors.base import DfaMonitor, SubsetMonitor
+from ..semantics import INVERTED, TO_IR
 from . import analysis
 from .names import KEYWORDS, Namer, sanitize, symbol_for
 from .provenance import Provenance
@@ -37,7 +38,7 @@ from .ts import (
     refs, size,
 )
 
-S, F, R = "success", "failure", "running"
+S, F, R = analysis.S, analysis.F, analysis.R
 
 
 @dataclass
@@ -533,7 +534,7 @@ class _Lowerer:
             env = self.node(n.child, A, env)
             sc = self._st(n.child)
             if isinstance(n, M.Inverter):
-                mapping = {S: F, F: S, R: R}
+                mapping = dict(INVERTED)
             else:
                 mapping = {S: S, F: F, R: R, n.source: n.target}
             return _map_status(sc, mapping), env
@@ -934,8 +935,7 @@ class _Lowerer:
         raise InternalError(f"cannot lower formula {f!r}")
 
 
-_BIN = {"+": "add", "-": "sub", "*": "mul", "div": "div", "mod": "mod", "==": "eq", "!=": "ne", "<": "lt",
-        "<=": "le", ">": "gt", ">=": "ge", "and": "and", "or": "or", "implies": "implies", "iff": "iff"}
+_BIN = TO_IR
 
 
 def _is_gf(f) -> bool:

@@ -30,6 +30,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Iterable, Union
 
+from ..semantics import BINARY_IR, Verdict, intervals
+from ..semantics import c_div, c_mod  # noqa: F401  (re-exported: C division is defined in semantics/)
+from ..semantics import TICK_STATUSES as _TICK
+
 # --------------------------------------------------------------------------- types
 
 
@@ -73,8 +77,8 @@ class EnumT:
 
 Type = Union[BoolT, IntT, EnumT]
 BOOL = BoolT()
-STATUS_T = EnumT("Status", ("success", "failure", "running"))
-VERDICT_T = EnumT("Verdict", ("safe", "unsafe", "unknown"))
+STATUS_T = EnumT("Status", tuple(s.value for s in _TICK))
+VERDICT_T = EnumT("Verdict", tuple(v.value for v in Verdict))
 
 
 def int_type_of(values: Iterable[int]) -> IntT:
@@ -269,28 +273,8 @@ def binop(op: str, a: Expr, b: Expr) -> Expr:
     return Op(op, (a, b))
 
 
-def c_div(a: int, b: int) -> int:
-    q = abs(a) // abs(b)
-    return q if (a < 0) == (b < 0) else -q
-
-
-def c_mod(a: int, b: int) -> int:
-    r = abs(a) % abs(b)
-    return -r if a < 0 else r
-
-
-_FOLD = {
-    "add": lambda a, b: a + b,
-    "sub": lambda a, b: a - b,
-    "mul": lambda a, b: a * b,
-    "div": c_div,
-    "mod": c_mod,
-    "lt": lambda a, b: a < b,
-    "le": lambda a, b: a <= b,
-    "gt": lambda a, b: a > b,
-    "ge": lambda a, b: a >= b,
-    "iff": lambda a, b: a == b,
-}
+_FOLD = {name: o.fn for name, o in BINARY_IR.items()
+         if name in ("add", "sub", "mul", "div", "mod", "lt", "le", "gt", "ge", "iff")}
 
 
 def refs(e: Expr) -> set:
@@ -362,21 +346,11 @@ def infer(e: Expr, types: dict) -> Type:
             return BOOL
         ts = [infer(a, types) for a in e.args]
         if e.op == "neg":
-            return IntT(-ts[0].hi, -ts[0].lo)
+            return IntT(*intervals.neg((ts[0].lo, ts[0].hi)))
         a, b = ts
-        if e.op == "add":
-            return IntT(a.lo + b.lo, a.hi + b.hi)
-        if e.op == "sub":
-            return IntT(a.lo - b.hi, a.hi - b.lo)
-        if e.op == "mul":
-            ps = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi]
-            return IntT(min(ps), max(ps))
-        if e.op == "div":
-            m = max(abs(a.lo), abs(a.hi))
-            return IntT(-m if a.lo < 0 or b.lo < 0 else 0, m)
-        if e.op == "mod":
-            m = max(abs(b.lo), abs(b.hi)) - 1
-            return IntT(-m if a.lo < 0 else 0, m if a.hi > 0 else 0)
+        f = intervals.ARITH.get(e.op)
+        if f is not None:
+            return IntT(*f((a.lo, a.hi), (b.lo, b.hi)))
     raise TypeError(e)
 
 

@@ -14,8 +14,10 @@ from typing import Hashable, Mapping
 
 from ..ltl.buchi import Buchi
 from ..ltl.guards import Guard, guard_holds
+from ..semantics import Verdict
 
-VERDICTS = ("safe", "unsafe", "unknown")
+VERDICTS = tuple(v.value for v in Verdict)  # plain words: monitors are data printed into generated code
+SAFE, UNSAFE, UNKNOWN = Verdict.SAFE.value, Verdict.UNSAFE.value, Verdict.UNKNOWN.value
 
 
 @dataclass(frozen=True)
@@ -73,10 +75,10 @@ class SubsetMonitor:
 
     def verdict(self, state: frozenset) -> str:
         if not state:
-            return "unsafe"
+            return UNSAFE
         if state & self.safe_states():
-            return "safe"
-        return "unknown"
+            return SAFE
+        return UNKNOWN
 
 
 Monitor = DfaMonitor | SubsetMonitor

@@ -39,13 +39,15 @@ from __future__ import annotations
 from itertools import product
 from typing import Sequence
 
-from ..errors import BtmError
+from ..dsl.model import VariablesRead
+from ..errors import BtmError, InternalError
 from ..ltl import automata
 from ..ltl.boolean import guard_letter, letters as all_letters, minimize
 from ..ltl.buchi import Buchi
 from ..ltl.formula import Not
 from ..ltl.never_claim import parse_never_claim
-from .base import DfaMonitor, SubsetMonitor
+from ..semantics import EvalError, ExprVisitor, apply_binary, apply_unary, domain_size, is_member
+from .base import SAFE, UNKNOWN, UNSAFE, DfaMonitor, SubsetMonitor
 
 MAX_DFA_ATOMS = 16
 
@@ -64,90 +66,79 @@ def compact_guard(on_letters, atoms: Sequence[str], dont_care=()):
     return minimize(set(on_letters), set(dont_care), atoms)
 
 
+class _Inputs(VariablesRead):
+    """The free inputs of atom conditions: each variable, and each table lookup
+    or node-status atom as one opaque value of its type."""
+
+    def __init__(self):
+        super().__init__()
+        self.inputs: dict = {}
+
+    def visit_Var(self, e):
+        self.inputs[("var", e.name)] = e.type
+
+    def visit_TableCall(self, e):
+        self.inputs[("opaque", e)] = e.type
+
+    def visit_NodeStatus(self, e):
+        self.inputs[("opaque", e)] = e.type
+
+
+class _Eval(ExprVisitor):
+    """A condition's value for one assignment `env` of the `_Inputs` (the
+    operators mean what semantics/ says; a zero divisor raises)."""
+
+    def __init__(self, env: dict):
+        self.env = env
+
+    def visit_Lit(self, e):
+        return e.value
+
+    def visit_Var(self, e):
+        return self.env[("var", e.name)]
+
+    def visit_TableCall(self, e):
+        return self.env[("opaque", e)]
+
+    visit_NodeStatus = visit_TableCall
+
+    def visit_Unary(self, e):
+        return apply_unary(e.op, self.visit(e.arg))
+
+    def visit_Binary(self, e):
+        return apply_binary(e.op, self.visit(e.left), self.visit(e.right))
+
+    def visit_Ite(self, e):
+        return self.visit(e.then) if self.visit(e.cond) else self.visit(e.other)
+
+    def visit_InSet(self, e):
+        return is_member(tuple(self.visit(x) for x in e.elems), e.members)
+
+
 def feasible_letters(atom_exprs: dict, atoms: Sequence[str], limit: int = 200_000):
     """The valuations of `atoms` that the DSL conditions `atom_exprs[p]` can
     take together, as a list of frozensets; None if we cannot tell (an
-    expression we do not know, or more than `limit` input combinations)."""
-    try:
-        from ..dsl import model as m
-    except ImportError:  # pragma: no cover
-        return None
-    inputs: dict = {}
-
-    def collect(e):
-        if isinstance(e, m.Var):
-            inputs[("var", e.name)] = e.type
-        elif isinstance(e, (m.TableCall, m.NodeStatus)):
-            inputs[("opaque", e)] = e.type
-            return
-        elif isinstance(e, m.Lit):
-            return
-        elif isinstance(e, m.Unary):
-            collect(e.arg)
-        elif isinstance(e, m.Binary):
-            collect(e.left)
-            collect(e.right)
-        elif isinstance(e, m.Ite):
-            collect(e.cond)
-            collect(e.then)
-            collect(e.other)
-        elif isinstance(e, m.InSet):
-            for x in e.elems:
-                collect(x)
-        else:
-            raise TypeError(e)
-
+    expression we do not know, or more than `limit` input combinations;
+    domain sizes are computed first, so a huge domain is never enumerated)."""
+    collect = _Inputs()
     try:
         for p in atoms:
-            collect(atom_exprs[p])
-    except (TypeError, KeyError):
+            collect.visit(atom_exprs[p])
+    except (InternalError, KeyError):
         return None
-    keys = list(inputs)
-    domains = []
+    keys = list(collect.inputs)
     total = 1
     for k in keys:
-        try:
-            vals = inputs[k].values()
-        except AttributeError:
-            return None
-        domains.append(vals)
-        total *= len(vals)
+        total *= domain_size(collect.inputs[k])
         if total > limit:
             return None
-
-    def ev(e, env):
-        if isinstance(e, m.Lit):
-            return e.value
-        if isinstance(e, m.Var):
-            return env[("var", e.name)]
-        if isinstance(e, (m.TableCall, m.NodeStatus)):
-            return env[("opaque", e)]
-        if isinstance(e, m.Unary):
-            v = ev(e.arg, env)
-            return {"not": lambda: not v, "neg": lambda: -v, "abs": lambda: abs(v)}[e.op]()
-        if isinstance(e, m.Ite):
-            return ev(e.then, env) if ev(e.cond, env) else ev(e.other, env)
-        if isinstance(e, m.InSet):
-            return tuple(ev(x, env) for x in e.elems) in e.members
-        a, b = ev(e.left, env), ev(e.right, env)
-        op = e.op
-        if op == "div":
-            return 0 if b == 0 else int(a / b)
-        if op == "mod":
-            return 0 if b == 0 else a - b * int(a / b)
-        return {"+": lambda: a + b, "-": lambda: a - b, "*": lambda: a * b,
-                "min": lambda: min(a, b), "max": lambda: max(a, b),
-                "==": lambda: a == b, "!=": lambda: a != b, "<": lambda: a < b,
-                "<=": lambda: a <= b, ">": lambda: a > b, ">=": lambda: a >= b,
-                "and": lambda: bool(a and b), "or": lambda: bool(a or b),
-                "implies": lambda: bool((not a) or b), "iff": lambda: bool(a) == bool(b)}[op]()
-
+    domains = [collect.inputs[k].values() for k in keys]
     found = set()
     try:
         for combo in product(*domains):
-            env = dict(zip(keys, combo))
-            found.add(frozenset(p for p in atoms if ev(atom_exprs[p], env)))
-    except Exception:  # an operator we do not model: no restriction
+            ev = _Eval(dict(zip(keys, combo)))
+            found.add(frozenset(p for p in atoms if ev.visit(atom_exprs[p])))
+    except (EvalError, InternalError, TypeError, KeyError):  # a zero divisor, an operator we do not model: no restriction
         return None
     order = {l: i for i, l in enumerate(all_letters(atoms))}
     return sorted(found, key=order.__getitem__)
@@ -209,10 +200,10 @@ def build_dfa(name: str, atoms: Sequence[str], pos: Buchi, neg: Buchi | None,
     def verdict(st):
         s1, s2 = st
         if not s1:
-            return "unsafe"
+            return UNSAFE
         if (B is not None and not s2) or (B is None and s1 & univ):
-            return "safe"
-        return "unknown"
+            return SAFE
+        return UNKNOWN
 
     start = (A.init(), B.init() if B else frozenset())
     index = {start: 0}

@@ -39,8 +39,11 @@ from ..dsl.model import (
     TableCall,
     Unary,
     Var,
+    VariablesRead,
 )
 from ..errors import BtmError
+from ..semantics import BOOL_RESULT, intervals
+from ..semantics import PY_HELPERS as SEMANTICS_PY_HELPERS
 
 BITSET_LIMIT = 1 << 20  # bits (128 KB of table at most)
 TABLE_LIMIT = 1 << 20  # entries
@@ -49,31 +52,19 @@ TABLE_LIMIT = 1 << 20  # entries
 # --------------------------------------------------------------------------- analysis
 
 
+class _RuntimeReads(VariablesRead):
+    """Variables read; a node-status atom is an error (a runtime monitor sees no tick)."""
+
+    def visit_NodeStatus(self, e):
+        raise BtmError("node-status atoms cannot be used in a runtime monitor", getattr(e, "loc", None))
+
+
 def variables_read(exprs) -> list[Var]:
     """The distinct variables the expressions read, in order of first appearance."""
-    seen: dict[str, Var] = {}
-
-    def go(e):
-        if isinstance(e, Var):
-            seen.setdefault(e.name, e)
-        elif isinstance(e, Unary):
-            go(e.arg)
-        elif isinstance(e, Binary):
-            go(e.left)
-            go(e.right)
-        elif isinstance(e, Ite):
-            go(e.cond)
-            go(e.then)
-            go(e.other)
-        elif isinstance(e, (InSet, TableCall)):
-            for a in e.elems if isinstance(e, InSet) else e.args:
-                go(a)
-        elif isinstance(e, NodeStatus):
-            raise BtmError("node-status atoms cannot be used in a runtime monitor", getattr(e, "loc", None))
-
+    v = _RuntimeReads()
     for e in exprs:
-        go(e)
-    return list(seen.values())
+        v.visit(e)
+    return list(v.vars.values())
 
 
 def encode(value, typ) -> int:
@@ -95,11 +86,6 @@ def type_range(typ) -> tuple[int, int]:
     raise BtmError(f"no finite range for type {typ}")
 
 
-def _tdiv(a: int, b: int) -> int:
-    q = abs(a) // abs(b)
-    return q if (a >= 0) == (b >= 0) else -q
-
-
 def value_range(e: Expr) -> tuple[int, int]:
     """A sound interval [lo, hi] of the C encoding of e's value."""
     if isinstance(e, Lit):
@@ -108,41 +94,16 @@ def value_range(e: Expr) -> tuple[int, int]:
     if isinstance(e, Var):
         return type_range(e.type)
     if isinstance(e, Unary):
-        lo, hi = value_range(e.arg)
         if e.op == "not":
-            return 0, 1
-        if e.op == "neg":
-            return -hi, -lo
-        if e.op == "abs":
-            if lo >= 0:
-                return lo, hi
-            if hi <= 0:
-                return -hi, -lo
-            return 0, max(-lo, hi)
+            return intervals.BOOL
+        if e.op in intervals.UNARY:
+            return intervals.UNARY[e.op](value_range(e.arg))
         raise BtmError(f"unknown unary operator {e.op}")
     if isinstance(e, Binary):
-        if e.op in ("==", "!=", "<", "<=", ">", ">=", "and", "or", "implies", "iff"):
-            return 0, 1
-        a, b = value_range(e.left), value_range(e.right)
-        if e.op == "+":
-            return a[0] + b[0], a[1] + b[1]
-        if e.op == "-":
-            return a[0] - b[1], a[1] - b[0]
-        if e.op == "*":
-            ps = [x * y for x in a for y in b]
-            return min(ps), max(ps)
-        if e.op == "min":
-            return min(a[0], b[0]), min(a[1], b[1])
-        if e.op == "max":
-            return max(a[0], b[0]), max(a[1], b[1])
-        if e.op == "div":
-            m = max(abs(a[0]), abs(a[1]))
-            return -m, m
-        if e.op == "mod":
-            m = max(abs(b[0]), abs(b[1])) - 1
-            lo = -m if a[0] < 0 else 0
-            hi = m if a[1] > 0 else 0
-            return lo, hi
+        if e.op in BOOL_RESULT:
+            return intervals.BOOL
+        if e.op in intervals.ARITH:
+            return intervals.ARITH[e.op](value_range(e.left), value_range(e.right))
         raise BtmError(f"unknown binary operator {e.op}")
     if isinstance(e, Ite):
         a, b = value_range(e.then), value_range(e.other)
@@ -161,10 +122,7 @@ def value_range(e: Expr) -> tuple[int, int]:
 
 _PY_BIN = {"+": "+", "-": "-", "*": "*", "==": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 
-PY_HELPERS = {
-    "_div": "def _div(a, b):\n    q = abs(a) // abs(b)\n    return q if (a >= 0) == (b >= 0) else -q\n",
-    "_mod": "def _mod(a, b):\n    return a - b * _div(a, b)\n",
-}
+PY_HELPERS = SEMANTICS_PY_HELPERS  # C div/mod for generated Python, defined in semantics/
 
 
 @dataclass

@@ -16,7 +16,7 @@ from . import intervals
 from .constants import ACTIVE, INVERTED, PENDING, TICK_STATUSES, VERDICTS, Status, Verdict
 from .domains import domain_size, in_domain, int_range_size, is_int
 from .operators import (
-    BINARY, BINARY_IR, BINARY_OPS, BOOL_RESULT, PY_DIV_MOD_SOURCE, TO_IR, UNARY, BinaryOp, EvalError,
+    BINARY, BINARY_IR, BINARY_OPS, BOOL_RESULT, PY_DIV_MOD_SOURCE, PY_HELPERS, TO_IR, UNARY, BinaryOp, EvalError,
     apply_binary, apply_unary, c_div, c_mod, is_member,
 )
 from .visitor import ExprVisitor
@@ -24,6 +24,6 @@ from .visitor import ExprVisitor
 __all__ = [
     "intervals", "ACTIVE", "INVERTED", "PENDING", "TICK_STATUSES", "VERDICTS", "Status", "Verdict",
     "domain_size", "in_domain", "int_range_size", "is_int", "BINARY", "BINARY_IR", "BINARY_OPS",
-    "BOOL_RESULT", "PY_DIV_MOD_SOURCE", "TO_IR", "UNARY", "BinaryOp", "EvalError", "apply_binary",
+    "BOOL_RESULT", "PY_DIV_MOD_SOURCE", "PY_HELPERS", "TO_IR", "UNARY", "BinaryOp", "EvalError", "apply_binary",
     "apply_unary", "c_div", "c_mod", "is_member", "ExprVisitor",
 ]

@@ -3,6 +3,8 @@
 Both are `StrEnum`s, so a member *is* its word: ``Status.SUCCESS == "success"``,
 ``str(Status.RUNNING) == "running"``, and a dict keyed by the plain word finds
 the member (the checked model, the IR and generated code keep the words).
+Where a value must be a plain ``str`` (IR constants compare by type), use
+``Status.SUCCESS.value``.
 """
 from __future__ import annotations
 
@@ -24,8 +26,9 @@ class Status(StrEnum):
 TICK_STATUSES: tuple[Status, ...] = (Status.SUCCESS, Status.FAILURE, Status.RUNNING)
 """The statuses a ticked node can return, in the model's order."""
 
-INVERTED = {Status.SUCCESS: Status.FAILURE, Status.FAILURE: Status.SUCCESS, Status.RUNNING: Status.RUNNING}
-"""What an Inverter makes of its child's status."""
+INVERTED = {"success": "failure", "failure": "success", "running": "running"}
+"""What an Inverter makes of its child's status (plain words: IR constants keep
+plain strs; a `Status` member finds its entry, as members equal their words)."""
 
 PENDING = "pending"
 """The state of a OneShot whose child has not completed yet."""

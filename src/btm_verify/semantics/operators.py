@@ -36,17 +36,15 @@ def c_mod(a: int, b: int) -> int:
     return a - b * c_div(a, b)
 
 
-PY_DIV_MOD_SOURCE = (
-    "def _div(a, b):\n"
-    "    q = abs(a) // abs(b)\n"
-    "    return q if (a < 0) == (b < 0) else -q\n"
-    "\n"
-    "\n"
-    "def _mod(a, b):\n"
-    "    return a - b * _div(a, b)\n"
-)
+PY_HELPERS = {
+    "_div": "def _div(a, b):\n    q = abs(a) // abs(b)\n    return q if (a < 0) == (b < 0) else -q\n",
+    "_mod": "def _mod(a, b):\n    return a - b * _div(a, b)\n",
+}
 """`c_div` / `c_mod` as stand-alone Python source for generated code (which
-must not import btm_verify); a zero divisor raises ZeroDivisionError there."""
+must not import btm_verify); a zero divisor raises ZeroDivisionError there.
+`_mod` needs `_div`."""
+
+PY_DIV_MOD_SOURCE = PY_HELPERS["_div"] + "\n\n" + PY_HELPERS["_mod"]
 
 
 @dataclass(frozen=True)

@@ -10,10 +10,11 @@ from __future__ import annotations
 from rich.console import Group
 from rich.text import Text
 
+from ..semantics import Status, Verdict
 from .ticktrace import Tick, TickTrace, Write
 
-STATUS_STYLE = {"success": ("✓", "green"), "failure": ("✗", "red"), "running": ("…", "yellow")}
-VERDICT_STYLE = {"safe": "green", "unsafe": "bold red", "unknown": "cyan"}
+STATUS_STYLE = {Status.SUCCESS: ("✓", "green"), Status.FAILURE: ("✗", "red"), Status.RUNNING: ("…", "yellow")}
+VERDICT_STYLE = {Verdict.SAFE: "green", Verdict.UNSAFE: "bold red", Verdict.UNKNOWN: "cyan"}
 
 
 def fmt(value) -> str:
