@@ -9,19 +9,85 @@ ask the engine object for command lines.
 from __future__ import annotations
 
 import copy
+import math
 import os
 import re
 import shutil
 import subprocess
-from functools import lru_cache
 from pathlib import Path
 from typing import Callable, ClassVar, Iterable, Sequence
 
 from ..errors import BtmError, EngineError
+from . import processes
 from .results import KINDS, METHODS, Property, PropertyResult
 
 #: default BMC bound (NuSMV's own `bmc_length` default)
 DEFAULT_BOUND = 10
+
+#: seconds each engine step (the model build, every single check) may take when the
+#: caller gives no timeout; `BTM_VERIFY_TIMEOUT` changes it, `--timeout` overrides it
+DEFAULT_TIMEOUT = 3600.0
+TIMEOUT_ENV = "BTM_VERIFY_TIMEOUT"
+#: at most this many seconds for an engine to start (print its banner and prompt) and
+#: to answer the `help` probe; a smaller step timeout lowers it
+START_TIMEOUT = 15.0
+
+
+def parse_timeout(text) -> float:
+    """A timeout in seconds: a positive finite number (ValueError otherwise: 0, -5,
+    nan and inf are refused)."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{text!r} is not a number of seconds") from None
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{text!r} is not a positive finite number of seconds")
+    return value
+
+
+def default_timeout() -> float:
+    """The step timeout used when none is given: `$BTM_VERIFY_TIMEOUT`, else DEFAULT_TIMEOUT."""
+    raw = os.environ.get(TIMEOUT_ENV, "").strip()
+    if not raw:
+        return DEFAULT_TIMEOUT
+    try:
+        return parse_timeout(raw)
+    except ValueError as exc:
+        raise BtmError(f"{TIMEOUT_ENV}: {exc}", hint="unset it or give seconds, e.g. 600") from None
+
+
+def resolve_timeout(timeout: float | None) -> float:
+    """`timeout` checked (positive, finite), or the default step timeout for None."""
+    if timeout is None:
+        return default_timeout()
+    try:
+        return parse_timeout(timeout)
+    except ValueError as exc:
+        raise BtmError(f"timeout: {exc}") from None
+
+
+def timeout_arg(text: str) -> float:
+    """argparse `type=` for --timeout: a usage error (exit 2) unless positive and finite."""
+    import argparse
+    try:
+        return parse_timeout(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def timeout_help() -> str:
+    """The --timeout help text, naming the default in force."""
+    try:
+        value = f"{default_timeout():g} s"
+    except BtmError:
+        value = f"{DEFAULT_TIMEOUT:g} s; ${TIMEOUT_ENV} is invalid"
+    return (f"seconds each engine step may take: the model build and every single check "
+            f"(default {value}; set {TIMEOUT_ENV} to change it)")
+
+
+def start_timeout(timeout: float | None) -> float:
+    """Seconds allowed for start-up: START_TIMEOUT, or less if the step timeout is less."""
+    return min(START_TIMEOUT, resolve_timeout(timeout))
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_$#\-]*$")
 
@@ -69,12 +135,21 @@ class Engine:
         return out
 
     @classmethod
-    def probe(cls, path: Path) -> "Engine":
-        """Run the binary once (`help`, `quit`) to read its banner and command list."""
-        banner, commands = _probe(str(Path(path).resolve()))
+    def probe(cls, path: Path, timeout: float | None = None) -> "Engine":
+        """Run the binary once (`help`, `quit`) to read its banner and command list
+        (at most `start_timeout(timeout)` seconds)."""
+        banner, commands = probe_binary(str(Path(path).resolve()), start_timeout(timeout))
+        engine = cls.from_banner(path, banner, commands)
+        if engine is None:
+            raise EngineError(f"{path} does not look like {cls.banner_word} (no banner)")
+        return engine
+
+    @classmethod
+    def from_banner(cls, path, banner: str, commands: frozenset[str]) -> "Engine | None":
+        """This engine, if `banner` (what the probe printed) names it; else None."""
         m = re.search(rf"This is {re.escape(cls.banner_word)} (\S+)", banner)
         if not m:
-            raise EngineError(f"{path} does not look like {cls.banner_word} (no banner)")
+            return None
         return cls(Path(path), m.group(1), cls.capabilities_from(commands), commands)
 
     @classmethod
@@ -179,11 +254,14 @@ class Engine:
               memory_limit: int | None = None) -> list[PropertyResult]:
         """Check `properties` (named in the .smv) and return one result per property, in order.
 
-        `timeout` (seconds) applies to each step separately: the model build and
-        every single check. `memory_limit` (MiB) caps the engine's address space. On a
-        timeout, crash or unreadable output an
-        :class:`EngineError` is raised whose `partial` holds the results so far.
+        `timeout` (seconds, positive and finite) applies to each step separately: the
+        model build and every single check; None means `default_timeout()` (one hour,
+        or `$BTM_VERIFY_TIMEOUT`). The engine's start-up gets at most START_TIMEOUT of
+        it. `memory_limit` (MiB) caps the engine's address space. On a timeout, crash
+        or unreadable output an :class:`EngineError` is raised whose `partial` holds
+        the results so far.
         """
+        timeout = resolve_timeout(timeout)
         props = [p if isinstance(p, Property) else Property(*p) for p in properties]
         # NuSMV never re-checks a property whose status it knows (it prints nothing):
         # check each name once and repeat its result for duplicates
@@ -209,6 +287,7 @@ class Engine:
                 timeout: float | None = None, memory_limit: int | None = None):
         """An interactive session (context manager) that builds the model once."""
         from .interactive import InteractiveSession
+        timeout = resolve_timeout(timeout)
         methods, refused = set(), None
         for k in kinds:
             try:
@@ -221,19 +300,30 @@ class Engine:
                                   memory_limit=memory_limit)
 
 
-@lru_cache(maxsize=16)
-def _probe_cached(path: str, mtime: float) -> tuple[str, frozenset[str]]:
+_probes: dict[tuple[str, float], tuple[str, frozenset[str]]] = {}  # (path, mtime) -> probe
+
+
+def _run_probe(path: str, timeout: float) -> tuple[str, frozenset[str]]:
     env = dict(os.environ, TERM="dumb")
     try:
-        out = subprocess.run([path, "-int"], input="help\nquit\n", capture_output=True,
-                             text=True, timeout=30, env=env, start_new_session=True)
-    except subprocess.TimeoutExpired:
-        raise EngineError(f"{path} did not answer `help` within 30 s") from None
+        proc = subprocess.Popen([path, "-int"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, env=env, start_new_session=True)
     except OSError as exc:
         raise EngineError(f"cannot run {path}: {exc.strerror}") from None
-    text = out.stdout + "\n" + out.stderr
+    processes.started(proc.pid, "probe")
+    try:
+        out, err = proc.communicate(b"help\nquit\n", timeout=timeout)
+    except subprocess.TimeoutExpired as exc:
+        said = (exc.stdout or b"").decode("utf-8", "replace")
+        raise EngineError(probe_timeout_message(path, said, timeout)) from None
+    finally:
+        processes.kill_group(proc.pid)  # a wrapper script's children too
+        proc.wait()
+        processes.ended(proc.pid)
+    stdout = out.decode("utf-8", "replace")
+    text = stdout + "\n" + err.decode("utf-8", "replace")
     commands = set()
-    for line in out.stdout.splitlines():
+    for line in stdout.splitlines():
         line = re.sub(r"^\s*\S+ > ", "", line)  # the prompt glued to the first line
         for word in line.split():
             if re.match(r"^[a-z][a-z0-9_]*$", word):
@@ -241,9 +331,21 @@ def _probe_cached(path: str, mtime: float) -> tuple[str, frozenset[str]]:
     return text, frozenset(commands)
 
 
-def _probe(path: str) -> tuple[str, frozenset[str]]:
+def probe_timeout_message(path: str, said: str, timeout: float) -> str:
+    """The probe did not finish: say so, and what the binary printed before it hung."""
+    m = re.search(r"This is (\S+) (\S+)", said)
+    printed = (f"it printed a {m.group(1)} {m.group(2)} banner and then hung" if m else
+               "it printed nothing" if not said.strip() else "it printed no banner")
+    return f"{path} did not answer `help` within {timeout:g} s ({printed}); probe killed"
+
+
+def probe_binary(path: str, timeout: float) -> tuple[str, frozenset[str]]:
+    """(everything the binary printed, the words of its `help`), cached per binary."""
     try:
         mtime = os.stat(path).st_mtime
     except OSError as exc:
         raise EngineError(f"cannot run {path}: {exc.strerror}") from None
-    return _probe_cached(path, mtime)
+    key = (path, mtime)
+    if key not in _probes:  # failures are not kept: the next call probes again
+        _probes[key] = _run_probe(path, timeout)
+    return _probes[key]

@@ -34,6 +34,8 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from ..errors import EngineError
+from . import processes
+from .base import resolve_timeout, start_timeout
 from .output import build_error, find_error, is_out_of_memory, make_result, memory_limiter
 from .results import Property, PropertyResult
 
@@ -64,6 +66,7 @@ def run_batch(engine, smv: Path, props: Sequence[Property], method: str = "auto"
               on_progress: Callable[[PropertyResult], None] | None = None,
               memory_limit: int | None = None) -> list[PropertyResult]:
     plan = plan_methods(engine, props, method, bound)
+    timeout = resolve_timeout(timeout)
     if not Path(smv).is_file():
         raise EngineError(f"model file {smv} does not exist")
     results: list[PropertyResult] = []
@@ -81,6 +84,7 @@ def run_batch(engine, smv: Path, props: Sequence[Property], method: str = "auto"
                                     preexec_fn=memory_limiter(memory_limit))
         except OSError as exc:
             raise EngineError(f"cannot run {engine.path}: {exc.strerror}") from None
+        processes.started(proc.pid, f"{engine.name} batch run")
         lines: queue.Queue = queue.Queue()
         reader = threading.Thread(target=_read_lines, args=(proc.stdout, lines), daemon=True)
         reader.start()
@@ -101,15 +105,13 @@ def _read_lines(stream, q: queue.Queue) -> None:
 
 
 def _kill(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+    """SIGKILL the engine's whole process group (stdbuf, a wrapper script's children)."""
+    processes.kill_group(proc.pid)
     try:
         proc.wait(timeout=10)
     except subprocess.TimeoutExpired:  # pragma: no cover
         pass
+    processes.ended(proc.pid)
     if proc.stdout:
         proc.stdout.close()
 
@@ -146,12 +148,13 @@ def _drive(engine, proc, lines: queue.Queue, plan, timeout, results, on_progress
                 on_progress(r)
 
     while True:
-        wait = None if timeout is None else max(0.0, t_step + timeout - time.monotonic())
+        limit = start_timeout(timeout) if step is None else timeout
+        wait = max(0.0, t_step + limit - time.monotonic())
         try:
             now, line = lines.get(timeout=wait)
         except queue.Empty:
             _kill(proc)
-            raise EngineError(f"timeout: {engine.name} took longer than {timeout:g} s "
+            raise EngineError(f"timeout: {engine.name} took longer than {limit:g} s "
                               f"{_step_name(plan, step)}; process killed", partial=results) from None
         if line is None:
             break

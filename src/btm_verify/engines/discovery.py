@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import EngineError
-from .base import Engine
+from .base import Engine, probe_binary, start_timeout
 from .nusmv import NuSMV
 from .nuxmv import NuXmv
 
@@ -49,8 +49,9 @@ class Candidate:
     sources: list[str] = field(default_factory=list)
 
 
-def candidates() -> list[Candidate]:
-    """Every candidate in order, probed (unusable ones carry a `problem`)."""
+def candidates(timeout: float | None = None) -> list[Candidate]:
+    """Every candidate in order, probed (unusable ones carry a `problem`); each probe
+    takes at most `base.start_timeout(timeout)` seconds."""
     out: list[Candidate] = []
     for name in engine_order():
         cls = ENGINES[name]
@@ -60,56 +61,56 @@ def candidates() -> list[Candidate]:
             continue
         for p in paths:
             try:
-                out.append(Candidate(name, p, cls.probe(p)))
+                out.append(Candidate(name, p, cls.probe(p, timeout)))
             except EngineError as exc:
                 out.append(Candidate(name, p, problem=exc.message))
     return out
 
 
-def probe_path(path: str | os.PathLike) -> Engine:
-    """The engine at an explicit path; its kind is read from the banner."""
+def probe_path(path: str | os.PathLike, timeout: float | None = None) -> Engine:
+    """The engine at an explicit path; its kind is read from the banner of one probe."""
     p = Path(path).expanduser()
     if p.is_dir():
         for cls in ENGINES.values():
             for b in cls.binary_names:
                 if (p / b).is_file():
-                    return probe_path(p / b)
+                    return probe_path(p / b, timeout)
     if not p.is_file():
         raise EngineError(f"engine {path} does not exist", hint=MISSING_HINT)
     if not os.access(p, os.X_OK):
         raise EngineError(f"engine {path} is not executable")
-    problems = []
+    banner, commands = probe_binary(str(p.resolve()), start_timeout(timeout))  # EngineError on a hang
     for cls in ENGINES.values():
-        try:
-            return cls.probe(p)
-        except EngineError as exc:
-            problems.append(exc.message)
+        engine = cls.from_banner(p, banner, commands)
+        if engine is not None:
+            return engine
     raise EngineError(f"{path} is neither NuSMV nor nuXmv (its banner names neither)")
 
 
-def find_engine(explicit: str | os.PathLike | None = None) -> Engine:
+def find_engine(explicit: str | os.PathLike | None = None, timeout: float | None = None) -> Engine:
     """The engine to use: `explicit` (a path, or an engine name) wins, else the first
-    working candidate. Raises :class:`EngineError` with the install hint."""
+    working candidate. Raises :class:`EngineError` with the install hint. `timeout`: the
+    step timeout, which also caps each probe (see `base.start_timeout`)."""
     if explicit:
         key = str(explicit).lower()
         if key in ENGINES and not Path(explicit).exists():
-            for c in candidates_for(key):
+            for c in candidates_for(key, timeout):
                 if c.engine:
                     return c.engine
             raise EngineError(f"no {key} engine found", hint=MISSING_HINT)
-        return probe_path(explicit)
-    for c in candidates():
+        return probe_path(explicit, timeout)
+    for c in candidates(timeout):
         if c.engine:
             return c.engine
     raise EngineError("no model checker found", hint=MISSING_HINT)
 
 
-def candidates_for(name: str) -> list[Candidate]:
+def candidates_for(name: str, timeout: float | None = None) -> list[Candidate]:
     cls = ENGINES[name]
     out = []
     for p in cls.default_paths():
         try:
-            out.append(Candidate(name, p, cls.probe(p)))
+            out.append(Candidate(name, p, cls.probe(p, timeout)))
         except EngineError as exc:
             out.append(Candidate(name, p, problem=exc.message))
     return out

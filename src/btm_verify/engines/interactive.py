@@ -26,12 +26,10 @@ from typing import Callable, Iterable, Sequence
 import pexpect
 
 from ..errors import EngineError
+from . import processes
+from .base import resolve_timeout, start_timeout
 from .output import build_error, find_error, is_out_of_memory, make_result, memory_limiter
 from .results import Property, PropertyResult
-
-#: seconds allowed for the engine to start and print its first prompt
-START_TIMEOUT = 30.0
-
 
 class InteractiveSession:
     def __init__(self, engine, smv: Path, methods: Iterable[str], timeout: float | None = None,
@@ -41,7 +39,7 @@ class InteractiveSession:
         self.method = method  # the default of check()
         self.smv = Path(smv)
         self.methods = set(methods)
-        self.timeout = timeout
+        self.timeout = resolve_timeout(timeout)
         self.child: pexpect.spawn | None = None
         self.sent: list[str] = []  # every command sent, in order (tests count the builds)
         self._prompt = re.compile(re.escape(engine.prompt))
@@ -74,7 +72,8 @@ class InteractiveSession:
             self.child.delaybeforesend = None
         except pexpect.ExceptionPexpect as exc:
             raise EngineError(f"cannot run {self.engine.path}: {exc}") from None
-        self._expect_prompt(START_TIMEOUT, "starting the engine")
+        processes.started(self.child.pid, f"{self.engine.name} session")  # pty: its own group
+        self._expect_prompt(start_timeout(self.timeout), "starting the engine")
         self.build(self.methods)
 
     def build(self, methods: Iterable[str]) -> None:
@@ -107,17 +106,15 @@ class InteractiveSession:
         self.kill()
 
     def kill(self) -> None:
+        """SIGKILL the engine's process group and reap it."""
         if self.child is None:
             return
-        if self.child.isalive():
-            try:
-                os.killpg(self.child.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
+        processes.kill_group(self.child.pid)
         try:
             self.child.close(force=True)
         except Exception:  # pragma: no cover - already gone
             pass
+        processes.ended(self.child.pid)
         self.child = None
 
     # --- commands ---------------------------------------------------------------------------
@@ -186,10 +183,12 @@ class InteractiveSession:
         except pexpect.EOF:
             text = _clean(self.child.before or "")
             child = self.child
+            processes.kill_group(child.pid)  # what the engine left behind
             try:
                 child.close(force=True)
             except Exception:  # pragma: no cover
                 pass
+            processes.ended(child.pid)
             sig, status = child.signalstatus, child.exitstatus
             self.child = None
             err = find_error(text)

@@ -1,0 +1,107 @@
+"""Engine child processes, and what a signal does to them.
+
+Every engine process (probe, batch run, interactive session) is started in a
+process group of its own (``start_new_session``), so that a Ctrl-C typed at the
+terminal reaches btm-verify only, and btm-verify decides what to stop. The
+runners register each group here while it runs (`started` / `ended`).
+
+The command line wraps a command in `unwind_on_signals()`: SIGINT, SIGTERM and
+SIGHUP then raise :class:`Interrupted` in the main thread, so every ``finally``
+and ``with`` on the way up runs: the runner kills its engine's process group
+(SIGKILL) and temporary directories are removed. `interrupted()` then kills any
+group still registered (a signal that arrived between starting a process and
+entering its ``try``) and gives the exit status, 128 + the signal number (130
+for SIGINT, 143 for SIGTERM, 129 for SIGHUP), what a shell reports for a
+process the signal ended. Further signals during that cleanup are ignored.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import threading
+from contextlib import contextmanager
+
+#: the signals that stop a command (Ctrl-C, `kill` / `timeout` / CI cancel, closed terminal)
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+_live: dict[int, str] = {}  # process group id -> what runs in it
+_lock = threading.Lock()
+
+
+class Interrupted(KeyboardInterrupt):
+    """A stop signal arrived; `signum` says which (SIGINT too, hence a KeyboardInterrupt)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def started(pgid: int, what: str = "engine") -> None:
+    """Record an engine process group (its leader's pid) until `ended`."""
+    with _lock:
+        _live[pgid] = what
+
+
+def ended(pgid: int) -> None:
+    with _lock:
+        _live.pop(pgid, None)
+
+
+def live() -> dict[int, str]:
+    """The registered process groups (tests and `kill_all`)."""
+    with _lock:
+        return dict(_live)
+
+
+def kill_group(pgid: int) -> None:
+    """SIGKILL the process group `pgid` (gone already: nothing to do)."""
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def kill_all() -> None:
+    """SIGKILL every registered process group."""
+    for pgid in live():
+        kill_group(pgid)
+        ended(pgid)
+
+
+@contextmanager
+def unwind_on_signals(signals=STOP_SIGNALS):
+    """Within the block, the first stop signal raises :class:`Interrupted` (later ones are
+    ignored while the stack unwinds). Only in the main thread; elsewhere a no-op."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    fired: list[int] = []
+
+    def handler(signum, _frame):
+        if fired:
+            return
+        fired.append(signum)
+        raise Interrupted(signum)
+
+    previous = {s: signal.signal(s, handler) for s in signals}
+    try:
+        yield
+    finally:
+        if fired:  # the stack has unwound: kill what a `finally` could not reach
+            kill_all()
+        for s, h in previous.items():
+            signal.signal(s, h)
+
+
+def interrupted(exc: BaseException) -> int:
+    """After :class:`Interrupted` (or a plain KeyboardInterrupt) reached the top: kill what
+    is left, say so on stderr, and return the exit status 128 + signal number."""
+    signum = getattr(exc, "signum", signal.SIGINT)
+    kill_all()
+    try:
+        print(f"btm-verify: stopped by {signal.Signals(signum).name}; engine processes "
+              "killed, temporary files removed", file=sys.stderr)
+    except (OSError, ValueError):  # the terminal is gone (SIGHUP)
+        pass
+    return 128 + int(signum)
