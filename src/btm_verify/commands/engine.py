@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..engines import discovery, install
+from ..engines import base, discovery, install
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -27,6 +27,8 @@ def run(args: argparse.Namespace) -> int:
 def status() -> int:
     print(f"engine order: {','.join(discovery.engine_order())} "
           f"(set {discovery.ORDER_ENV} to change it)")
+    print(f"step timeout: {base.default_timeout():g} s per model build and per check "
+          f"(check --timeout S, or set {base.TIMEOUT_ENV})")
     chosen = None
     for c in discovery.candidates():
         if c.engine:
