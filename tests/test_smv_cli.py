@@ -20,7 +20,9 @@ def test_smv_command_writes_model_and_provenance(tmp_path, capsys):
     assert main(["smv", str(src), "-o", str(out), "--provenance", str(prov)]) == 0
     text = out.read_text()
     assert "MODULE main" in text and "INVARSPEC NAME test_sees_3 :=" in text
-    pmap = json.loads(prov.read_text())
+    doc = json.loads(prov.read_text())
+    assert doc["generator"] == "btm-verify"
+    pmap = doc["symbols"]
     assert pmap["x"] == {"kind": "var", "var": "x"}
     assert any(p["kind"] == "verdict" and p.get("detail") == "step" for p in pmap.values())
     # stdout mode and the subset encoding

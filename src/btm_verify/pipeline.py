@@ -1,79 +1,66 @@
-"""The front of the pipeline that every command shares.
+"""The front of the pipeline that every command shares, with plain parameters.
 
-    .bt ──load──▶ Model ──without_monitors──▶ Model ──build_monitor──▶ monitors
-        ──lower──▶ TransitionSystem ──render──▶ .smv text
+    .bt ──load_model──▶ Model (minus --without-monitor monitors) ──build_monitors──▶ automata
+        ──lower_model──▶ TransitionSystem ──render──▶ .smv text
 
-`add_model_arguments` gives a subcommand the options that choose this path
-(the file, --without-monitor, --encoding, --translator, --translator-path).
+The public entry points over these are in `btm_verify.api`; the command-line
+options that choose this path are in `commands/_shared.py`.
 """
 from __future__ import annotations
 
-import os
-from dataclasses import dataclass
-from pathlib import Path
-
-from .errors import BtmError
+from dataclasses import dataclass, field
+from typing import Iterable
 
 
-def add_model_arguments(p, translator: bool = True, without: bool = True):
-    p.add_argument("file", help="the .bt model")
-    if without:
-        p.add_argument("--without-monitor", action="append", default=[], metavar="NAME",
-                       help="remove this monitor's statements from the tree (repeatable)")
-    p.add_argument("--encoding", choices=["dfa", "subset"], default="dfa",
-                   help="monitor encoding: dfa, the exact LTL3 automaton (default); subset, the paper's")
-    if translator:
-        p.add_argument("--translator", choices=["builtin", "ltl2ba", "spin"], default="builtin",
-                       help="LTL to Büchi translator for the monitors (default builtin)")
-        p.add_argument("--translator-path", metavar="PATH", help="path of the ltl2ba or spin binary")
+@dataclass(frozen=True)
+class MonitorOptions:
+    """How monitors become automata: `encoding` dfa (exact LTL3, default) or subset
+    (the paper's); `translator` builtin, ltl2ba or spin (binary at `translator_path`)."""
+
+    encoding: str = "dfa"
+    translator: str = "builtin"
+    translator_path: str | None = None
 
 
-def load_model(args):
-    """The checked model of `args.file` without the --without-monitor monitors."""
+def load_model(path, without_monitors: Iterable[str] = ()):
+    """The checked model of the .bt file at `path` without the named monitors."""
     from .dsl import load
 
-    model = load(args.file)
-    without = getattr(args, "without_monitor", [])
+    model = load(str(path))
+    without = list(without_monitors)
     return model.without_monitors(without) if without else model
 
 
-def build_monitors(model, args, names=None) -> dict:
-    """Each monitor of `model` (or just `names`) in the chosen encoding."""
+def build_monitors(model, options: MonitorOptions = MonitorOptions(), names=None) -> dict:
+    """Each monitor of `model` (or just `names`) as an automaton, per `options`."""
     from .monitors.build import build_monitor
 
     names = list(model.monitors) if names is None else names
     return {
-        name: build_monitor(model.monitors[name], encoding=args.encoding,
-                            translator=getattr(args, "translator", "builtin"),
-                            translator_path=getattr(args, "translator_path", None))
+        name: build_monitor(model.monitors[name], encoding=options.encoding,
+                            translator=options.translator, translator_path=options.translator_path)
         for name in names
     }
 
 
 @dataclass
 class Lowered:
+    """A model lowered for the engine: its automata, transition system and .smv text."""
+
     model: object
     monitors: dict
     ts: object
     smv: str
+    without_monitors: list = field(default_factory=list)
 
 
-def lower_model(args, options=None) -> Lowered:
-    """Load, drop monitors, build automata, lower to the IR (`options`: ir.lower.LowerOptions)
-    and render the .smv."""
+def lower_model(model, options: MonitorOptions = MonitorOptions(), lower_options=None,
+                without_monitors: Iterable[str] = ()) -> Lowered:
+    """Build the automata, lower to the IR (`lower_options`: ir.lower.LowerOptions) and
+    render the .smv. `without_monitors` only records what was already removed."""
     from .ir.lower import lower
     from .smv.emit import render
 
-    model = load_model(args)
-    monitors = build_monitors(model, args)
-    ts = lower(model, monitors, options)
-    return Lowered(model, monitors, ts, render(ts))
-
-
-def output_path(path: str, inputs: list) -> Path:
-    """`path` as an output file, refusing to write over any of `inputs`."""
-    out = Path(path)
-    for given in inputs:
-        if given and out.exists() and os.path.exists(given) and os.path.samefile(out, given):
-            raise BtmError(f"refusing to overwrite the input file {given}", hint="choose another output path")
-    return out
+    monitors = build_monitors(model, options)
+    ts = lower(model, monitors, lower_options)
+    return Lowered(model, monitors, ts, render(ts), list(without_monitors))

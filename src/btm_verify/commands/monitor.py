@@ -9,10 +9,10 @@ the dfa encoding), and with --driver a stdin test driver `<name>_driver.c`.
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 from ..errors import BtmError
-from ..pipeline import add_model_arguments, build_monitors, load_model
+from ..outputs import Outputs
+from ..pipeline import build_monitors, load_model
+from ._shared import add_force_argument, add_model_arguments, monitor_options
 
 
 def add_arguments(p):
@@ -21,15 +21,16 @@ def add_arguments(p):
     p.add_argument("--lang", choices=["python", "c"], required=True, help="target language")
     p.add_argument("--driver", action="store_true", help="C: also write a stdin test driver")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
+    add_force_argument(p)
 
 
 def load_monitor(args):
-    model = load_model(args)
+    model = load_model(args.file)
     if args.name not in model.monitors:
         known = ", ".join(model.monitors) or "none"
         raise BtmError(f"no monitor named {args.name!r}", hint=f"the model's monitors: {known}")
     decl = model.monitors[args.name]
-    mon = build_monitors(model, args, [args.name])[args.name]
+    mon = build_monitors(model, monitor_options(args), [args.name])[args.name]
     return model, decl, mon
 
 
@@ -39,26 +40,21 @@ def run(args) -> int:
     from ..runtime.python_monitor import class_name, generate_python_monitor, monitor_variables
 
     model, decl, mon = load_monitor(args)
-    out = Path(args.output)
-    if out.exists() and not out.is_dir():
-        raise BtmError(f"{out} exists and is not a directory")
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
+    outputs = Outputs.for_model(model, force=args.force)
+    out = outputs.directory(args.output, "-o")
+    p = c_ident(decl.name)
     if args.lang == "python":
-        path = out / f"{c_ident(decl.name)}_monitor.py"
-        path.write_text(generate_python_monitor(decl, mon, model))
-        written.append(path)
+        files = {f"{p}_monitor.py": lambda: generate_python_monitor(decl, mon, model)}
         api = f"class {class_name(decl.name)}: reset(), step(values), test(values), state, verdict"
     else:
         h, c = generate_c_monitor(decl, mon, model)
-        p = c_ident(decl.name)
-        for name, text in ((f"{p}_monitor.h", h), (f"{p}_monitor.c", c)):
-            (out / name).write_text(text)
-            written.append(out / name)
+        files = {f"{p}_monitor.h": lambda: h, f"{p}_monitor.c": lambda: c}
         if args.driver:
-            (out / f"{p}_driver.c").write_text(generate_c_driver(decl, mon, model))
-            written.append(out / f"{p}_driver.c")
+            files[f"{p}_driver.c"] = lambda: generate_c_driver(decl, mon, model)
         api = f"{p}_reset / {p}_step / {p}_test / {p}_verdict on {p}_monitor_t"
+    written = [outputs.file(out / name, f"-o ({name})") for name in files]
+    for path, make in zip(written, files.values()):
+        outputs.write_text(path, make())
     n_states = mon.n_states if mon.encoding == "dfa" else len(mon.buchi.states)
     print(f"monitor {decl.name}: {mon.encoding} encoding, {n_states} states, {len(mon.atoms)} predicates, "
           f"reads {', '.join(monitor_variables(decl, mon, model)) or 'nothing'}")

@@ -1,58 +1,66 @@
-"""`btm-verify replay TRACE.json`: show a saved counterexample again, tick by tick."""
+"""`btm-verify replay REPORT.json`: show a saved counterexample again, tick by tick.
+
+The report is shape-checked (traces/report_file.py). When the model file is
+still there, its view (e.g. the drone's grid) is drawn too, but only if the
+model is the one the report was made from: its files' sha256 is stored in the
+report, and a changed model, or a trace naming variables the model does not
+have, is a one-line error (exit 2; `--no-view` shows the saved trace alone).
+"""
 from __future__ import annotations
 
-import json
 import os
 
-
 from .. import terminal
-from ..errors import BtmError, Location
+from ..errors import BtmError
 from ..traces.render import render
-from .check import show_view
-from ..traces.ticktrace import FORMAT, from_dict
+from ..traces.report_file import load_report, model_digest
+from ._shared import show_view
 
 
 def add_arguments(p):
     p.add_argument("trace", help="a JSON file written by `btm-verify check --json`")
     p.add_argument("--spec", help="which spec's trace to show (default: every saved trace)")
-
-
-def load_traces(path: str) -> list:
-    """The tick traces in a `check --json` report (or a single saved trace)."""
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except OSError as exc:
-        raise BtmError(f"cannot read {path}: {exc.strerror}", hint="give the JSON file written by `check --json`")
-    except json.JSONDecodeError as exc:
-        raise BtmError(f"not JSON: {exc.msg}", Location(path, exc.lineno, exc.colno))
-    items = [data] if data.get("format") == FORMAT else [r["trace"] for r in data.get("results", []) if r.get("trace")]
-    try:
-        return [from_dict(t) for t in items]
-    except (KeyError, TypeError) as exc:
-        raise BtmError(f"{path}: not a btm-verify trace ({exc})", hint="give the JSON file written by `check --json`")
+    p.add_argument("--no-view", action="store_true",
+                   help="show the saved trace only, without the model's picture (e.g. after the model changed)")
 
 
 def run(args) -> int:
-    traces = load_traces(args.trace)
+    report = load_report(args.trace)
+    traces = report.traces
     if args.spec:
         traces = [t for t in traces if t.spec == args.spec]
     if not traces:
         raise BtmError(f"{args.trace}: no counterexample" + (f" for spec {args.spec}" if args.spec else ""))
     console = terminal.console()
     for trace in traces:
+        model = None if args.no_view else _model_of(trace, report)
         console.print(render(trace))
-        model = _model_of(trace)
         if model is not None:
-            show_view(console, model, trace)
+            try:
+                show_view(console, model, trace)
+            except (KeyError, ValueError, TypeError, IndexError) as exc:
+                raise BtmError(f"{args.trace}: the trace does not fit the model {trace.file} ({exc})",
+                               hint="run `check` again, or pass --no-view") from None
     return 0
 
 
-def _model_of(trace):
-    """The trace's model, for its view, if the .bt file is still there and loads."""
+def _model_of(trace, report):
+    """The trace's model, for its view, if the .bt file is still there, loads, and is unchanged."""
     from ..dsl import load
 
+    if not os.path.isfile(trace.file):
+        return None
     try:
-        return load(trace.file) if os.path.isfile(trace.file) else None
+        model = load(trace.file)
     except BtmError:
         return None
+    if report.model_sha256 is not None and model_digest(model) != report.model_sha256:
+        raise BtmError(f"the model {trace.file} changed since the report {report.path} was written",
+                       hint="run `check` again for a current counterexample, or pass --no-view")
+    names = set(model.variables)
+    unknown = sorted(v for v in trace.states()[0] if v not in names) if trace.ticks or trace.final_state else []
+    if unknown:
+        raise BtmError(f"the report {report.path} names variable {unknown[0]!r}, which the model "
+                       f"{trace.file} does not have (the model changed since the report)",
+                       hint="run `check` again, or pass --no-view")
+    return model

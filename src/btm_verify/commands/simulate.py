@@ -8,13 +8,14 @@ Exit code 0 if no invariant was violated during the run, 1 if one was,
 from __future__ import annotations
 
 import json
-import random
-from dataclasses import dataclass, field
 
-from .. import terminal
-from ..errors import BtmError
-from ..interp import monitors_used
-from ..pipeline import add_model_arguments, build_monitors, load_model
+from .. import api, terminal
+from ..outputs import GENERATOR, JSON_FIELD, Outputs
+from ..simulation import SimResult, run_simulation
+from ._shared import add_force_argument, add_model_arguments, model_kwargs
+
+simulate = run_simulation  # the run itself lives in simulation.py (tests call it by this name)
+__all__ = ["add_arguments", "run", "simulate", "SimResult"]
 
 
 def add_arguments(p):
@@ -26,63 +27,7 @@ def add_arguments(p):
                    help="on a terminal, redraw the view every S seconds per tick (0: final picture only)")
     p.add_argument("--quiet", "-q", action="store_true", help="print the summary only")
     p.add_argument("--no-view", action="store_true", help="do not draw the model's view (e.g. grid)")
-
-
-@dataclass
-class SimResult:
-    """What a simulation run saw."""
-
-    states: list = field(default_factory=list)        # n + 1 states
-    results: list = field(default_factory=list)       # n TickResults
-    unsafe: dict = field(default_factory=dict)        # monitor -> number of unsafe verdicts
-    monitor_steps: dict = field(default_factory=dict)  # monitor -> number of monitor statements run
-    violations: dict = field(default_factory=dict)    # invariant spec -> list of tick indices
-    checked_specs: list = field(default_factory=list)
-    skipped_specs: list = field(default_factory=list)  # ltl / ctl: not judged on one run
-
-
-def simulate(model, monitors: dict, ticks: int, seed: int, on_tick=None) -> SimResult:
-    """Run `ticks` ticks from a random initial state with random choices.
-
-    ``on_tick(index, state, result, violated_specs, unsafe_count)`` is called after each tick.
-    """
-    from ..interp import Interpreter
-    from ..interp.expr import EvalError
-
-    it = Interpreter(model, monitors)
-    rng = random.Random(seed)
-    out = SimResult()
-    invariants = [s for s in model.specs.values() if s.kind == "invariant"]
-    out.checked_specs = [s.name for s in invariants]
-    out.skipped_specs = [s.name for s in model.specs.values() if s.kind != "invariant"]
-    out.violations = {s.name: [] for s in invariants}
-    out.unsafe = {k: 0 for k in it.monitor_names}
-    out.monitor_steps = {k: 0 for k in it.monitor_names}
-    state = it.random_initial_state(rng)
-    out.states.append(state)
-    for i in range(ticks):
-        choices = it.random_choices(rng)
-        try:
-            r = it.tick(state, choices)
-        except EvalError as exc:
-            raise BtmError(f"tick {i}: {exc.message}", exc.loc) from None
-        violated = []
-        for spec in invariants:
-            if not it.holds(spec.expr, state, r):
-                out.violations[spec.name].append(i)
-                violated.append(spec.name)
-        n_unsafe = 0
-        for step in r.monitor_steps():
-            out.monitor_steps[step.monitor] += 1
-            if step.verdict == "unsafe":
-                out.unsafe[step.monitor] += 1
-                n_unsafe += 1
-        out.results.append(r)
-        if on_tick is not None:
-            on_tick(i, state, r, violated, n_unsafe)
-        state = r.next_state
-        out.states.append(state)
-    return out
+    add_force_argument(p)
 
 
 def animate(console, model, states, seconds_per_tick: float):
@@ -107,10 +52,11 @@ def run(args) -> int:
 
     from ..interp.render import print_tick, tick_json
 
-    if args.ticks < 0:
-        raise BtmError("--ticks must be at least 0")
-    model = load_model(args)
-    monitors = build_monitors(model, args, monitors_used(model))
+    model = api.load(args.file, args.without_monitor)
+    outputs = Outputs.for_model(model, force=args.force)
+    json_out = outputs.file(args.json, "--json") if args.json else None
+    kw = model_kwargs(args)
+    del kw["without_monitors"]  # already removed from `model`
 
     console = terminal.console()
     trace = []
@@ -121,7 +67,7 @@ def run(args) -> int:
         if not args.quiet:
             print_tick(console, model, i, r, violated, n_unsafe)
 
-    res = simulate(model, monitors, args.ticks, args.seed, on_tick)
+    res = api.simulate(model, args.ticks, args.seed, on_tick=on_tick, **kw)
 
     if model.views and not args.no_view and not args.quiet:
         from .. import views
@@ -151,14 +97,10 @@ def run(args) -> int:
     console.print(table)
 
     if args.json:
-        doc = {"model": model.name, "file": model.file, "seed": args.seed, "ticks": args.ticks,
-               "encoding": args.encoding, "without_monitor": args.without_monitor,
+        doc = {JSON_FIELD: GENERATOR, "model": model.name, "file": model.file, "seed": args.seed,
+               "ticks": args.ticks, "encoding": args.encoding, "without_monitor": args.without_monitor,
                "trace": trace,
                "summary": {"unsafe": res.unsafe, "monitor_steps": res.monitor_steps,
                            "violations": res.violations}}
-        try:
-            with open(args.json, "w") as f:
-                json.dump(doc, f, indent=1)
-        except OSError as exc:
-            raise BtmError(f"cannot write {args.json}: {exc.strerror}") from None
+        outputs.write_text(json_out, json.dumps(doc, indent=1))
     return 1 if any(res.violations.values()) else 0

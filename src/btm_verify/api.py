@@ -1,0 +1,182 @@
+"""The public Python API: load, lower, check and simulate a model with plain parameters.
+
+    import btm_verify
+    model = btm_verify.load("models/examples/counter.bt")
+    result = btm_verify.check(model, specs=["never_max"])
+    result.reports[0].result.verdict, result.reports[0].trace, result.exit_code
+
+`model` is a path to a .bt file or a loaded `Model` everywhere (`check` also
+takes the `Lowered` that `lower` returns). The commands in `commands/` are
+thin argument parsers over these functions. Errors in the input are
+`errors.BtmError`; every counterexample `check` returns has been replayed by
+the interpreter (a disagreement raises `errors.InternalError`).
+"""
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Callable, Iterable
+
+from .errors import BtmError, EngineError
+from .pipeline import Lowered, MonitorOptions, build_monitors, load_model, lower_model
+from .simulation import SimResult, run_simulation
+
+__all__ = ["load", "lower", "check", "simulate", "select_specs", "CheckResult", "SpecReport",
+           "Lowered", "SimResult"]
+
+
+def load(path, without_monitors: Iterable[str] = ()):
+    """Parse and check the .bt file at `path`; drop the named monitors' statements."""
+    return load_model(path, without_monitors)
+
+
+def _model(model, without_monitors=()):
+    if isinstance(model, (str, Path)):
+        return load_model(model, without_monitors)
+    return model.without_monitors(list(without_monitors)) if without_monitors else model
+
+
+def lower(model, without_monitors: Iterable[str] = (), encoding: str = "dfa",
+          translator: str = "builtin", translator_path: str | None = None,
+          gf_as_ctl: bool = False) -> Lowered:
+    """The model's automata, transition system (ir/ts.py) and .smv text.
+
+    `gf_as_ctl`: write `G F p` specs as `AG AF p` (right for the BDD methods)."""
+    from .ir.lower import LowerOptions
+
+    without = list(without_monitors)
+    return lower_model(_model(model, without), MonitorOptions(encoding, translator, translator_path),
+                       LowerOptions(gf_as_ctl=gf_as_ctl), without)
+
+
+@dataclass
+class SpecReport:
+    """One spec's engine result (named as in the model) and its confirmed tick trace."""
+
+    result: object           # engines.results.PropertyResult
+    trace: object = None     # traces.ticktrace.TickTrace, for a violated spec
+
+
+@dataclass
+class CheckResult:
+    """What `check` found: one report per spec checked, the engine, and its fault if any."""
+
+    lowered: Lowered
+    engine: object
+    reports: list = field(default_factory=list)
+    fault: EngineError | None = None  # the engine failed after `reports` were obtained
+    build_seconds: float = 0.0
+
+    @property
+    def model(self):
+        return self.lowered.model
+
+    @property
+    def exit_code(self) -> int:
+        """0 every spec holds, 1 one is violated, 2 an engine fault or an unknown verdict."""
+        verdicts = {r.result.verdict for r in self.reports}
+        if self.fault is not None:
+            return 2
+        if "violated" in verdicts:
+            return 1
+        return 2 if "unknown" in verdicts else 0
+
+
+def select_specs(model, names: Iterable[str] | None = None) -> list:
+    """The model's specs named by `names` (all of them if none), in the given order."""
+    names = list(names or [])
+    if not model.specs:
+        raise BtmError(f"{model.file}: the model has no spec", hint="add e.g. `spec safe = invariant …`")
+    if not names:
+        return list(model.specs.values())
+    unknown = [n for n in names if n not in model.specs]
+    if unknown:
+        raise BtmError(f"no spec named {unknown[0]!r}", hint=f"the model's specs: {', '.join(model.specs)}")
+    return [model.specs[n] for n in dict.fromkeys(names)]
+
+
+def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[str] = (),
+          encoding: str = "dfa", translator: str = "builtin", translator_path: str | None = None,
+          engine=None, method: str = "auto", bound: int | None = None, timeout: float | None = None,
+          interactive: bool = False,
+          on_progress: Callable[[str, list], None] | None = None) -> CheckResult:
+    """Check `specs` (default: all) of `model` with the engine (a path, "nusmv", "nuxmv",
+    an `engines` Engine, or None for the first one found).
+
+    `method`: auto | bdd | bmc | ic3; `bound`: the BMC bound (20 with bmc by default);
+    `timeout`: seconds per spec. `on_progress(spec_done, specs_left)` is called as
+    each verdict arrives. An engine fault does not raise: the results obtained
+    before it are kept and the fault is in `CheckResult.fault`.
+    """
+    from .engines import Property, find_engine
+
+    started = time.monotonic()
+    if isinstance(model, Lowered):
+        lowered = model
+    else:
+        lowered = lower(model, without_monitors, encoding, translator, translator_path,
+                        gf_as_ctl=method in ("auto", "bdd"))
+    chosen = select_specs(lowered.model, specs)
+    if engine is None or isinstance(engine, (str, Path)):
+        engine = find_engine(str(engine) if engine is not None else None)
+    smv_props = {p.spec: p for p in lowered.ts.specs}  # the SMV property of each spec (names may differ)
+    properties = [Property(smv_props[s.name].name, smv_props[s.name].kind) for s in chosen]
+    spec_of = {smv_props[s.name].name: s for s in chosen}
+    if bound is None and method == "bmc":
+        bound = 20
+    out = CheckResult(lowered, engine, build_seconds=time.monotonic() - started)
+    results = _run_engine(lowered, engine, properties, spec_of, out, method, bound, timeout,
+                          interactive, on_progress)
+    out.reports = [_report(lowered, spec_of[res.name], res) for res in results]
+    return out
+
+
+def _run_engine(lowered, engine, properties, spec_of, out, method, bound, timeout, interactive,
+                on_progress) -> list:
+    """Run the engine on the .smv in a temporary folder; keep partial results on a fault."""
+    done: list[str] = []
+
+    def progress(result):
+        done.append(result.name)
+        if on_progress is not None:
+            on_progress(spec_of[result.name].name, [spec_of[p.name].name for p in properties
+                                                    if p.name not in done])
+
+    with tempfile.TemporaryDirectory(prefix="btm-verify-") as tmp:
+        smv_path = Path(tmp) / f"{lowered.model.name}.smv"
+        smv_path.write_text(lowered.smv)
+        try:
+            return engine.check(smv_path, properties, method=method, bound=bound, timeout=timeout,
+                                interactive=interactive, on_progress=progress)
+        except EngineError as exc:
+            out.fault = exc
+            return exc.partial
+
+
+def _report(lowered, spec, res) -> SpecReport:
+    """The engine result under the spec's own name and kind, with its confirmed trace."""
+    from .traces.build import tick_trace
+    from .traces.confirm import confirm
+
+    how = f"{res.method}, as {res.kind.upper()}" if res.kind != spec.kind else res.method
+    res = replace(res, name=spec.name, kind=spec.kind, method=how)
+    trace = None
+    if res.verdict == "violated" and res.trace is not None:
+        trace = tick_trace(lowered.model, lowered.ts, res, without_monitors=lowered.without_monitors)
+        confirm(lowered.model, lowered.monitors, trace)  # raises InternalError on a mismatch
+    return SpecReport(res, trace)
+
+
+def simulate(model, ticks: int = 20, seed: int = 0, without_monitors: Iterable[str] = (),
+             encoding: str = "dfa", translator: str = "builtin", translator_path: str | None = None,
+             on_tick=None) -> SimResult:
+    """One random run of `ticks` ticks on the interpreter (seeded by `seed`).
+
+    ``on_tick(index, state, result, violated_specs, unsafe_count)`` is called after each tick."""
+    if ticks < 0:
+        raise BtmError("--ticks must be at least 0")
+    m = _model(model, list(without_monitors))
+    monitors = build_monitors(m, MonitorOptions(encoding, translator, translator_path), m.monitors_used())
+    return run_simulation(m, monitors, ticks, seed, on_tick)

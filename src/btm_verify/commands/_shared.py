@@ -1,0 +1,63 @@
+"""What several commands share: the model options, --force, the model's view, a status line.
+
+Not a command itself (commands never import each other; they import this).
+"""
+from __future__ import annotations
+
+import time
+
+from ..pipeline import MonitorOptions
+
+
+def add_model_arguments(p, translator: bool = True, without: bool = True):
+    """The options that choose the pipeline's front: the file, --without-monitor,
+    --encoding, --translator, --translator-path."""
+    p.add_argument("file", help="the .bt model")
+    if without:
+        p.add_argument("--without-monitor", action="append", default=[], metavar="NAME",
+                       help="remove this monitor's statements from the tree (repeatable)")
+    p.add_argument("--encoding", choices=["dfa", "subset"], default="dfa",
+                   help="monitor encoding: dfa, the exact LTL3 automaton (default); subset, the paper's")
+    if translator:
+        p.add_argument("--translator", choices=["builtin", "ltl2ba", "spin"], default="builtin",
+                       help="LTL to Büchi translator for the monitors (default builtin)")
+        p.add_argument("--translator-path", metavar="PATH", help="path of the ltl2ba or spin binary")
+
+
+def add_force_argument(p):
+    p.add_argument("--force", action="store_true",
+                   help="replace existing output files that btm-verify did not write")
+
+
+def monitor_options(args) -> MonitorOptions:
+    return MonitorOptions(args.encoding, getattr(args, "translator", "builtin"),
+                          getattr(args, "translator_path", None))
+
+
+def model_kwargs(args) -> dict:
+    """The model options as keyword arguments of the `btm_verify.api` functions."""
+    opts = monitor_options(args)
+    return {"without_monitors": list(getattr(args, "without_monitor", [])), "encoding": opts.encoding,
+            "translator": opts.translator, "translator_path": opts.translator_path}
+
+
+def show_view(console, model, trace):
+    """The model's picture of the run (e.g. the drone's grid), if it has a view."""
+    from .. import views
+
+    picture = views.render(model, trace.states(), loop_start=trace.loop_start) if model.views else None
+    if picture is not None:
+        console.print(picture)
+
+
+class Elapsed:
+    """A status line that shows how long the current step has been running."""
+
+    def __init__(self, label: str):
+        self.restart(label)
+
+    def restart(self, label: str):
+        self.label, self.since = label, time.monotonic()
+
+    def __rich__(self):
+        return f"{self.label} … {time.monotonic() - self.since:.0f} s"
