@@ -33,6 +33,8 @@ def add_arguments(p):
     p.add_argument("--emit-smv", metavar="PATH", help="also write the generated .smv here")
     p.add_argument("--json", metavar="PATH", help="write verdicts and tick traces as JSON")
     p.add_argument("--quiet", "-q", action="store_true", help="verdicts only, no traces")
+    p.add_argument("--html", metavar="PATH", help="write an interactive HTML report (one self-contained file)")
+    p.add_argument("--junit", metavar="PATH", help="write JUnit XML for CI: one test case per spec")
     add_force_argument(p)
 
 
@@ -46,6 +48,8 @@ def run(args) -> int:
     outputs = Outputs.for_model(lowered.model, force=args.force)
     smv_out = outputs.file(args.emit_smv, "--emit-smv") if args.emit_smv else None
     json_out = outputs.file(args.json, "--json") if args.json else None
+    html_out = outputs.file(args.html, "--html") if args.html else None
+    junit_out = outputs.file(args.junit, "--junit") if args.junit else None
     from ..engines import find_engine
 
     engine = find_engine(args.engine, timeout=args.timeout)
@@ -70,6 +74,12 @@ def run(args) -> int:
                 show_view(console, lowered.model, rep.trace)
     if json_out is not None:
         outputs.write_text(json_out, report_text(result, args.file))
+    if html_out is not None or junit_out is not None:
+        from ..report import write_check_reports
+        from ..traces.report_file import report_dict
+
+        write_check_reports(outputs, html_out, junit_out, report_dict(result, args.file), lowered.model,
+                            api.select_specs(lowered.model, args.spec), result.fault)
     if result.fault is not None:
         raise result.fault
     return result.exit_code

@@ -22,6 +22,7 @@ def add_arguments(p):
     p.add_argument("--spec", help="which spec's trace to show (default: every saved trace)")
     p.add_argument("--no-view", action="store_true",
                    help="show the saved trace only, without the model's picture (e.g. after the model changed)")
+    p.add_argument("--html", metavar="PATH", help="also write the report as an interactive HTML page (one file)")
 
 
 def run(args) -> int:
@@ -41,7 +42,23 @@ def run(args) -> int:
             except (KeyError, ValueError, TypeError, IndexError) as exc:
                 raise BtmError(f"{args.trace}: the trace does not fit the model {trace.file} ({exc})",
                                hint="run `check` again, or pass --no-view") from None
+    if args.html:
+        _write_html(args, report, traces[0])
     return 0
+
+
+def _write_html(args, report, trace):
+    """--html: the saved report as a page; the model (full tree, views) as for the terminal view."""
+    import json
+
+    from ..outputs import model_inputs, write_text
+    from ..report import saved_report_html
+
+    model = None if args.no_view else _model_of(trace, report)
+    with open(args.trace, encoding="utf-8") as fh:
+        data = json.load(fh)  # load_report checked its shape
+    inputs = [args.trace] + (model_inputs(model) if model is not None else [])
+    write_text(args.html, saved_report_html(data, model, args.spec), inputs=inputs, option="--html")
 
 
 def _model_of(trace, report):

@@ -6,45 +6,50 @@
   it safely into assets/page.html with assets/report.js and report.css).
 * JUnit XML (`check --junit R.xml`): report/junit.py, with junitparser.
 
-Both start from the dict `check --json` writes (see commands/check.py), so a
-saved JSON report gives the same HTML page as the run itself.
+Both start from the dict `check --json` writes (traces/report_file.py), so a
+saved JSON report gives the same HTML page as the run itself. Files are
+written through the run's `outputs.Outputs` (never over an input).
 
-    from btm_verify.report import write_html
-    write_html("r.html", json.load(open("r.json")), model)   # model optional
+    from btm_verify.report import html_text
+    page = html_text(json.load(open("r.json")), model)   # model optional
 """
 from __future__ import annotations
 
-from pathlib import Path
-
-__all__ = ["write_html", "write_check_reports", "html_from_saved"]
+__all__ = ["html_text", "junit_report", "write_check_reports", "saved_report_html"]
 
 
-def write_html(path, check_json: dict, model=None) -> None:
-    """The HTML report of `check_json` (with the checked `model` if at hand)."""
+def html_text(check_json: dict, model=None) -> str:
+    """The HTML page of `check_json` (with the checked `model` if at hand)."""
     from .data import report_data
     from .html import render_html
 
-    Path(path).write_text(render_html(report_data(check_json, model)), encoding="utf-8")
+    return render_html(report_data(check_json, model))
 
 
-def write_check_reports(html_path, junit_path, check_json: dict, model, specs, fault=None) -> None:
-    """The --html and --junit outputs of `check`; `specs` are the specs it was
-    asked to check (those without a result were stopped by `fault`)."""
-    if html_path:
-        write_html(html_path, check_json, model)
-    if junit_path:
-        from .junit import junit_suite, write_junit
+def junit_report(check_json: dict, model, specs, fault=None) -> str:
+    """JUnit XML of one `check` run; `specs`: the specs it was asked to check
+    (those without a result were stopped by `fault`, an EngineError)."""
+    from .junit import junit_suite, junit_text
 
-        answered = {r["spec"] for r in check_json.get("results", [])}
-        missing = [s.name for s in specs if s.name not in answered]
-        message = fault.one_line() if fault is not None else None
-        write_junit(junit_path, junit_suite(check_json, model, missing, message))
+    answered = {r["spec"] for r in check_json.get("results", [])}
+    missing = [s.name for s in specs if s.name not in answered]
+    message = fault.one_line() if fault is not None else None
+    return junit_text(junit_suite(check_json, model, missing, message))
 
 
-def html_from_saved(data: dict, html_path, spec: str | None = None) -> None:
-    """`replay --html`: the page of a saved `check --json` report (or a single
-    saved trace), for one spec or all; the model is loaded from the trace's
-    file when it is still there."""
+def write_check_reports(outputs, html_path, junit_path, check_json: dict, model, specs, fault=None) -> None:
+    """The --html and --junit files of `check` (paths already claimed in `outputs`)."""
+    if html_path is not None:
+        outputs.write_text(html_path, html_text(check_json, model))
+    if junit_path is not None:
+        outputs.write_text(junit_path, junit_report(check_json, model, specs, fault))
+
+
+def saved_report_html(data: dict, model=None, spec: str | None = None) -> str:
+    """`replay --html`: the page of a saved `check --json` report `data` (or a
+    single saved trace), for one spec or all. `model`: the report's model, if
+    it is still there unchanged (replay checks that); without it the tree is
+    rebuilt from the nodes that ran and no view is drawn."""
     from ..traces.ticktrace import FORMAT
 
     if data.get("format") == FORMAT:  # a bare tick trace
@@ -54,16 +59,4 @@ def html_from_saved(data: dict, html_path, spec: str | None = None) -> None:
                              "method": "", "seconds": None, "bound": None, "message": "", "trace": data}]}
     if spec:
         data = {**data, "results": [r for r in data.get("results", []) if r.get("spec") == spec]}
-    write_html(html_path, data, _model(data.get("file")))
-
-
-def _model(file):
-    import os
-
-    from ..dsl import load
-    from ..errors import BtmError
-
-    try:
-        return load(file) if file and os.path.isfile(file) else None
-    except BtmError:
-        return None
+    return html_text(data, model)
