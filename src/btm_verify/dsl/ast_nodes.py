@@ -315,17 +315,18 @@ class SReturn(A):
 @dataclass
 class TComposite(A):
     kind: str  # sequence | selector | parallel
-    mods: list  # list of (word, loc): memory | success_on_all | success_on_one
+    mods: list  # list of (word, loc): memory | with_partial_memory | with_true_memory | a policy
     name: Optional[str]
     children: list
     loc: Location
+    selected: Optional[list] = None  # success_on_selected(a, b): [(name, loc), ...]
 
 
 @dataclass
 class TDecorator(A):
-    kind: str  # inverter | force | repeat | one_shot | not
+    kind: str  # inverter | force | repeat | retry | timeout | one_shot | not
     child: A
-    arg: Any  # force: 'failure_is_success'; repeat: Num | Name
+    arg: Any  # force: 'failure_is_success'; repeat/retry/timeout: Num | Name; one_shot: policy word | None
     loc: Location
     name: Optional[str] = None
 

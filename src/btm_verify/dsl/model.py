@@ -22,7 +22,7 @@ Tick semantics (one step of the transition system)
 2. Otherwise the root is ticked once: node statuses follow `Node` docstrings.
 3. Then the `environment` statements run (they can read the tick's stages).
 4. The final stage of every variable is its value in the next state.
-Memory of nodes (`memory` composites, Repeat, OneShot) is in `NodeMemory`.
+Memory of nodes (`memory` composites, Repeat, Retry, Timeout, OneShot) is in `NodeMemory`.
 """
 from __future__ import annotations
 
@@ -427,11 +427,15 @@ class Selector(Node):
 @dataclass(frozen=True)
 class Parallel(Node):
     """Ticks every child left to right (each sees the earlier ones' writes).
-    policy 'success_on_all': failure if any child fails, else running if any
-    runs, else success. 'success_on_one': success if any succeeds, else running
-    if any runs, else failure. With `memory`, a child that succeeded in an
-    earlier tick of the same run (the parallel returned running since) is not
-    ticked again and counts as success."""
+    Policies (py_trees' ParallelPolicy): 'success_on_all', 'success_on_one',
+    'success_on_selected' (children `selected`, indices): failure as soon as
+    any child fails, else success if all / at least one / all selected
+    children succeeded, else running. 'success_on_one_or_all_fail'
+    (btm-verify's own): success if any succeeds, else running if any runs,
+    else failure. With `memory` (py_trees synchronise=True), a child that
+    succeeded in an earlier tick of the same run (the parallel returned
+    running since) is not ticked again and counts as success. A parallel
+    that finishes stops its running children (their memory resets)."""
 
     id: str
     name: str
@@ -439,6 +443,7 @@ class Parallel(Node):
     policy: str = "success_on_all"
     memory: bool = False
     loc: Location | None = field(default=None, compare=False)
+    selected: tuple[int, ...] = ()
     kind = "parallel"
 
 
@@ -469,9 +474,10 @@ class Force(Node):
 
 @dataclass(frozen=True)
 class Repeat(Node):
-    """Ticks its child once per tick; counts the child's successes: after the
-    n-th success returns success (and the count restarts), before it returns
-    running; a child failure returns failure, running returns running."""
+    """py_trees Repeat(num_success=n): ticks its child once per tick; counts the
+    child's successes: the n-th success of the run returns success, earlier
+    ones return running; a child failure returns failure, running returns
+    running."""
 
     id: str
     name: str
@@ -483,18 +489,56 @@ class Repeat(Node):
 
 @dataclass(frozen=True)
 class OneShot(Node):
-    """Ticks its child until the child first returns success or failure; from
-    then on returns that status forever without ticking the child."""
+    """py_trees OneShot: ticks its child like a pass-through until it returns a
+    status of its policy, then returns that status forever without ticking
+    the child. policy 'on_completion' (success or failure; BehaVerify
+    success_failure), 'on_successful_completion' (success only; BehaVerify
+    success_only), 'failure_only' (BehaVerify's)."""
 
     id: str
     name: str
     child: Node
     loc: Location | None = field(default=None, compare=False)
+    policy: str = "on_completion"
     kind = "one_shot"
+
+    @property
+    def latches(self) -> tuple:
+        return {"on_completion": ("success", "failure"), "on_successful_completion": ("success",),
+                "failure_only": ("failure",)}[self.policy]
+
+
+@dataclass(frozen=True)
+class Retry(Node):
+    """py_trees Retry(num_failures=n): a child failure returns running until
+    the n-th failure of the run, which returns failure; success and running
+    pass through."""
+
+    id: str
+    name: str
+    child: Node
+    n: int
+    loc: Location | None = field(default=None, compare=False)
+    kind = "retry"
+
+
+@dataclass(frozen=True)
+class Timeout(Node):
+    """Timeout counted in ticks: the child's status passes through in the
+    first n ticks of a run; in tick n+1 a child still running is stopped and
+    the timeout returns failure (py_trees Timeout with duration = n tick
+    periods)."""
+
+    id: str
+    name: str
+    child: Node
+    n: int
+    loc: Location | None = field(default=None, compare=False)
+    kind = "timeout"
 
 
 COMPOSITES = (Sequence, Selector, Parallel)
-DECORATORS = (Inverter, Force, Repeat, OneShot)
+DECORATORS = (Inverter, Force, Repeat, OneShot, Retry, Timeout)
 
 
 def children(node: Node) -> tuple[Node, ...]:
@@ -526,14 +570,20 @@ def statements(body) -> list:
 class NodeMemory:
     """What a node remembers between ticks, and when it forgets.
 
+    "Kept" below means: the node was ticked and returned running, and so did
+    every ancestor in that tick (a node that returns success or failure
+    stops its running descendants, py_trees' stop(INVALID)); otherwise the
+    memory is reset. docs/semantics.md has the table.
+
     * Sequence/Selector with memory: the index of the child to start from
-      (0..len-1). Kept iff the node was ticked and returned running; otherwise 0.
-    * Parallel with memory: per child, whether it already succeeded. Kept iff
-      the node was ticked and returned running; otherwise all False.
-    * Repeat: the number of successes so far (0..n-1). Kept iff the node was
-      ticked and returned running; otherwise 0.
-    * OneShot: 'pending' until the child completes, then 'success' or
-      'failure' forever.
+      (0..len-1); reset: 0.
+    * Parallel with memory: per child, whether it already succeeded; reset:
+      all False.
+    * Repeat: the number of successes so far (0..n-1); reset: 0.
+    * Retry: the number of failures so far (0..n-1); reset: 0.
+    * Timeout: the number of ticks of the run so far (0..n); reset: 0.
+    * OneShot: 'pending' until the node returns a status of its policy, then
+      that status forever (never reset, not even by a stop).
     """
 
 

@@ -54,10 +54,13 @@ class BehaviourRules:
     def composite(self, meta, ch):
         kind = _op(ch[0])
         kind = "selector" if kind == "fallback" else kind
-        mods, name, kids = [], None, []
+        mods, name, kids, selected = [], None, [], None
         for c in ch[1:]:
             if isinstance(c, lark.Tree) and c.data == "comp_mod":
                 mods.append((str(c.children[0]), self._loc(c.children[0])))
+            elif isinstance(c, lark.Tree) and c.data == "selected_mod":
+                mods.append(("success_on_selected", self._loc(c.meta)))
+                selected = [(str(x), self._loc(x)) for x in c.children]
             elif isinstance(c, Token) and c.type == "NAME":
                 if name is not None:
                     raise BtmError(f"{kind} has two names, '{name}' and '{c}'", self._loc(c),
@@ -65,7 +68,7 @@ class BehaviourRules:
                 name = str(c)
             else:
                 kids.append(c)
-        return TComposite(kind, mods, name, kids, self._loc(meta))
+        return TComposite(kind, mods, name, kids, self._loc(meta), selected)
 
     @v_args(meta=True)
     def inverter(self, meta, ch):
@@ -79,15 +82,27 @@ class BehaviourRules:
     def force(self, meta, ch):
         return TDecorator("force", ch[1], _op(ch[0]), self._loc(meta))
 
-    @v_args(meta=True)
-    def repeat(self, meta, ch):
+    def _counted(self, kind, meta, ch):
         tok = ch[0]
         arg = Num(int(tok), self._loc(tok)) if tok.type == "INT" else Name(str(tok), self._loc(tok))
-        return TDecorator("repeat", ch[1], arg, self._loc(meta))
+        return TDecorator(kind, ch[1], arg, self._loc(meta))
+
+    @v_args(meta=True)
+    def repeat(self, meta, ch):
+        return self._counted("repeat", meta, ch)
+
+    @v_args(meta=True)
+    def retry(self, meta, ch):
+        return self._counted("retry", meta, ch)
+
+    @v_args(meta=True)
+    def timeout(self, meta, ch):
+        return self._counted("timeout", meta, ch)
 
     @v_args(meta=True)
     def one_shot(self, meta, ch):
-        return TDecorator("one_shot", ch[0], None, self._loc(meta))
+        policy = str(ch[0].children[0]) if len(ch) == 2 else None
+        return TDecorator("one_shot", ch[-1], policy, self._loc(meta))
 
     @v_args(meta=True)
     def tref(self, meta, ch):

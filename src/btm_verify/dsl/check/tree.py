@@ -65,7 +65,10 @@ class Tree:
     def _expand_composite(self, t: P.TComposite) -> m.Node:
         memory, policy = False, None
         for word, loc in t.mods:
-            if word == "memory":
+            if word == "with_true_memory":
+                raise _err("`with_true_memory` (BehaVerify's true memory) is not supported", loc,
+                           "use `memory` (py_trees memory=True, BehaVerify's with_partial_memory)")
+            if word in ("memory", "with_partial_memory"):
                 if memory:
                     raise _err("`memory` is given twice", loc)
                 memory = True
@@ -84,7 +87,22 @@ class Tree:
             return m.Sequence(nid, t.name, kids, memory, t.loc)
         if t.kind == "selector":
             return m.Selector(nid, t.name, kids, memory, t.loc)
-        return m.Parallel(nid, t.name, kids, policy or "success_on_all", memory, t.loc)
+        selected = self._selected(t) if policy == "success_on_selected" else ()
+        return m.Parallel(nid, t.name, kids, policy or "success_on_all", memory, t.loc, selected)
+
+    def _selected(self, t: P.TComposite) -> tuple:
+        """success_on_selected(a, b): the indices of the named children."""
+        names = [c.name for c in t.children]
+        out = []
+        for name, loc in t.selected:
+            if name not in names:
+                raise _err(f"'{name}' is not a child of parallel '{t.name}'", loc,
+                           f"name one of its children: {', '.join(names)}")
+            i = names.index(name)
+            if i in out:
+                raise _err(f"'{name}' is selected twice", loc, "name each child once")
+            out.append(i)
+        return tuple(out)
 
     def _expand_decorator(self, t: P.TDecorator) -> m.Node:
         nid = self._new_id(t.name)
@@ -94,13 +112,16 @@ class Tree:
         if t.kind == "force":
             src, dst = t.arg.split("_is_")
             return m.Force(nid, t.name, child, src, dst, t.loc)
-        if t.kind == "repeat":
-            n = self._const_int(t.arg, "the repeat count")
+        if t.kind in ("repeat", "retry", "timeout"):
+            what = {"repeat": "repeat count", "retry": "retry count", "timeout": "timeout (ticks)"}[t.kind]
+            n = self._const_int(t.arg, f"the {what}")
             if n < 1:
-                raise _err(f"repeat count {n} must be at least 1", t.arg.loc,
-                           "write `repeat N child` with N >= 1")
-            return m.Repeat(nid, t.name, child, n, t.loc)
-        return m.OneShot(nid, t.name, child, t.loc)
+                raise _err(f"{what} {n} must be at least 1", t.arg.loc,
+                           f"write `{t.kind} N child` with N >= 1")
+            cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[t.kind]
+            return cls(nid, t.name, child, n, t.loc)
+        policy = _ONE_SHOT_POLICY[t.arg]
+        return m.OneShot(nid, t.name, child, t.loc, policy)
 
     def _leaf_check(self, d: P.CheckDecl) -> m.Expr:
         if d.name not in self.leaf_cache:
@@ -115,6 +136,10 @@ class Tree:
 
 
 _LEAF_KINDS = ("check", "env_check", "action", "subtree")
+# one_shot policy words (py_trees' and BehaVerify's) -> OneShot.policy
+_ONE_SHOT_POLICY = {None: "on_completion", "on_completion": "on_completion", "success_failure": "on_completion",
+                    "on_successful_completion": "on_successful_completion",
+                    "success_only": "on_successful_completion", "failure_only": "failure_only"}
 
 
 class _Namer:
