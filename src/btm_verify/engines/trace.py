@@ -102,8 +102,23 @@ def parse_text_trace(text: str) -> Trace:
             raise EngineError(f"cannot read the engine's trace: unexpected line {line!r}")
     if not states:
         raise EngineError("cannot read the engine's trace: no state in it")
+    _check_first_state(states)
     return Trace(states=states, inputs=_align_inputs(inputs, len(states)),
                  loop_start=loop_start, description=description, number=number)
+
+
+def _check_first_state(states: list[dict[str, Value]]) -> None:
+    """The engine prints every symbol in the first state, later only changes: a first
+    state without values, or a later state naming a symbol the first lacks, is a
+    trace cut or garbled on the way (EngineError)."""
+    if not states[0]:
+        raise EngineError("cannot read the engine's trace: its first state has no values "
+                          "(the output was cut)")
+    for i, st in enumerate(states[1:], 2):
+        extra = set(st) - set(states[0])
+        if extra:
+            raise EngineError(f"cannot read the engine's trace: state {i} sets {sorted(extra)[0]}, "
+                              "which the first state lacks (the output was cut or garbled)")
 
 
 def _align_inputs(inputs: list[dict[str, Value]], n_states: int) -> list[dict[str, Value]]:

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import fields
 
 from ..dsl.model import Expr, MonitorStmt, NodeStatus, Spec, children
+from ..errors import EngineError
 from ..ltl.formula import atoms
 from .ticktrace import MonitorUse, NodeRun, Tick, TickTrace, Write
 
@@ -150,7 +151,15 @@ def _fill_derived(model, ts, raw_states, states) -> list[str]:
 
 
 def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
-    """The tick trace of a counterexample (`result`: an engine PropertyResult)."""
+    """The tick trace of a counterexample (`result`: an engine PropertyResult).
+
+    The engine prints every symbol of the model in a trace's first state; a trace
+    whose first state lacks one was cut or garbled: :class:`EngineError`."""
+    missing = [sym for sym in ts.provenance if sym not in result.trace.states[0]]
+    if missing:
+        raise EngineError(f"{result.engine}'s counterexample for {result.name} is incomplete: its "
+                          f"first state lacks {len(missing)} of the model's {len(ts.provenance)} "
+                          f"symbols (e.g. {missing[0]}); the engine's output was cut or garbled")
     states = [_State(raw, ts.provenance) for raw in result.trace.states]
     derived = _fill_derived(model, ts, result.trace.states, states)
     loop = result.trace.loop_start
