@@ -1,4 +1,4 @@
-"""IR → .smv text through the jinja2 templates in btm_verify/smv_templates.
+"""IR → .smv text through the jinja2 templates of smv_templates/ (see `template_dir`).
 
 Only knows ir/ts.py (never the tree). The output is accepted by NuSMV 2.5.4
 and nuXmv: no max()/min()/abs() builtins (ite instead), boolean case
@@ -11,6 +11,7 @@ C semantics for div/mod made explicit whenever an operand can be negative
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 
 import jinja2
 
@@ -26,10 +27,19 @@ _BINOPS = {
 }
 
 
+def template_dir() -> Path:
+    """The .smv templates: btm_verify/smv_templates in an installed wheel (setup.py copies
+    the top-level smv_templates/ there), else the checkout's smv_templates/ (editable install)."""
+    packaged = Path(__file__).resolve().parents[1] / "smv_templates"
+    if (packaged / "main.smv.j2").is_file():
+        return packaged
+    return Path(__file__).resolve().parents[3] / "smv_templates"
+
+
 @lru_cache(maxsize=1)
 def _env() -> jinja2.Environment:
     return jinja2.Environment(
-        loader=jinja2.PackageLoader("btm_verify", "smv_templates"),
+        loader=jinja2.FileSystemLoader(str(template_dir())),
         trim_blocks=True,
         lstrip_blocks=True,
         keep_trailing_newline=True,
