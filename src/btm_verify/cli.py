@@ -12,7 +12,7 @@ import argparse
 import sys
 
 from . import __version__
-from .commands import build, check, engine, ltl2ba, monitor, replay, simulate, smv
+from .commands import build, check, engine, ltl2ba, matrix, monitor, replay, simulate, smv
 from .errors import BtmError, InternalError
 
 SUBCOMMANDS = {
@@ -24,6 +24,7 @@ SUBCOMMANDS = {
     "build": (build, "generate a runnable Python (py_trees) implementation of the tree"),
     "simulate": (simulate, "run the model's interpreter with a random environment"),
     "smv": (smv, "write the .smv model of a .bt file"),
+    "matrix": (matrix, "run a verification campaign (PLAN.toml) on Dask, with a result cache"),
 }
 
 
