@@ -11,7 +11,8 @@ returns the same model.
 
 A model has 2–4 variables (small ints, bools, one enum; sometimes an
 environment variable written by `environment` statements), a random tree of
-depth ≤ 3 using every node type and memory variant, actions with
+depth ≤ 3 using every node type, parallel policy, one_shot policy and memory
+variant, actions with
 assignments, choices, ifs, returns and monitor statements, sometimes a
 prerequisite and a table, 2–4 invariant specs (some with node-status
 atoms) and one LTL spec `ltl0` (G F a, F G a, G (a -> F b), G (a -> X b),
@@ -482,7 +483,7 @@ class _Gen:
         if depth >= self.max_depth or (depth > 0 and r.random() < 0.35) or self.n_nodes > 12:
             return self.leaf()
         kinds = ["sequence", "selector", "parallel", "inverter", "force", "repeat", "one_shot",
-                 "sequence", "selector"]
+                 "sequence", "selector", "retry", "timeout"]
         kind = r.choice(kinds[:3] if depth == 0 else kinds)
         nid = self.new_id(kind)
         if kind in ("sequence", "selector", "parallel"):
@@ -492,17 +493,22 @@ class _Gen:
                 return m.Sequence(nid, nid, ch, mem)
             if kind == "selector":
                 return m.Selector(nid, nid, ch, mem)
-            return m.Parallel(nid, nid, ch, r.choice(["success_on_all", "success_on_one",
-                                                      "success_on_one_or_all_fail"]), mem)
+            policy = r.choice(["success_on_all", "success_on_one", "success_on_one_or_all_fail",
+                               "success_on_selected"])
+            sel_ = tuple(sorted(r.sample(range(len(ch)), r.randint(1, len(ch))))) \
+                if policy == "success_on_selected" else ()
+            return m.Parallel(nid, nid, ch, policy, mem, None, sel_)
         child = self.node(depth + 1)
         if kind == "inverter":
             return m.Inverter(nid, nid, child)
         if kind == "force":
             src, dst = r.sample(STATUSES, 2)
             return m.Force(nid, nid, child, src, dst)
-        if kind == "repeat":
-            return m.Repeat(nid, nid, child, r.randint(1, 3))
-        return m.OneShot(nid, nid, child)
+        if kind in ("repeat", "retry", "timeout"):
+            cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[kind]
+            return cls(nid, nid, child, r.randint(1, 3))
+        return m.OneShot(nid, nid, child, None,
+                         r.choice(["on_completion", "on_successful_completion", "failure_only"]))
 
     def build(self, seed) -> RandomCase:
         r = self.r
@@ -582,8 +588,10 @@ def state_space_bound(model: m.Model, monitors: dict) -> int:
             n *= len(node.children)
         elif isinstance(node, m.Parallel) and node.memory:
             n *= 2 ** len(node.children)
-        elif isinstance(node, m.Repeat):
+        elif isinstance(node, (m.Repeat, m.Retry)):
             n *= node.n
+        elif isinstance(node, m.Timeout):
+            n *= node.n + 1
         elif isinstance(node, m.OneShot):
             n *= 3
     for mon in monitors.values():
@@ -626,7 +634,9 @@ class OracleCase:
 ORACLE_KINDS = {
     "sequence": 3, "sequence_memory": 3, "selector": 3, "selector_memory": 3,
     "parallel_all": 2, "parallel_all_memory": 2, "parallel_one": 2, "parallel_one_or_all_fail": 1,
-    "inverter": 1, "force": 3, "repeat": 2, "one_shot": 2,
+    "parallel_selected": 2, "parallel_selected_memory": 1,
+    "inverter": 1, "force": 3, "repeat": 2, "retry": 2, "timeout": 2,
+    "one_shot": 1, "one_shot_success": 1, "one_shot_failure": 1,
 }
 # the kinds py_trees has a class for (the others are btm-verify's own)
 ORACLE_PYTREES_KINDS = frozenset(ORACLE_KINDS) - {"parallel_one_or_all_fail"}
@@ -701,18 +711,27 @@ def oracle_node(kind, nid, g: _OracleGen, depth):
     if kind.startswith("parallel"):
         policy = {"parallel_all": "success_on_all", "parallel_all_memory": "success_on_all",
                   "parallel_one": "success_on_one",
-                  "parallel_one_or_all_fail": "success_on_one_or_all_fail"}[kind]
-        return m.Parallel(nid, nid, g.children(depth, 2, 3), policy, kind.endswith("_memory"))
+                  "parallel_one_or_all_fail": "success_on_one_or_all_fail",
+                  "parallel_selected": "success_on_selected",
+                  "parallel_selected_memory": "success_on_selected"}[kind]
+        kids = g.children(depth, 2, 3)
+        selected = ()
+        if policy == "success_on_selected":
+            selected = tuple(sorted(r.sample(range(len(kids)), r.randint(1, len(kids)))))
+        return m.Parallel(nid, nid, kids, policy, kind.endswith("_memory"), None, selected)
     child = g.node(depth + 1)
     if kind == "inverter":
         return m.Inverter(nid, nid, child)
     if kind == "force":
         src, dst = r.sample(STATUSES, 2)
         return m.Force(nid, nid, child, src, dst)
-    if kind == "repeat":
-        return m.Repeat(nid, nid, child, r.randint(1, 3))
-    if kind == "one_shot":
-        return m.OneShot(nid, nid, child)
+    if kind in ("repeat", "retry", "timeout"):
+        cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[kind]
+        return cls(nid, nid, child, r.randint(1, 3))
+    if kind.startswith("one_shot"):
+        policy = {"one_shot": "on_completion", "one_shot_success": "on_successful_completion",
+                  "one_shot_failure": "failure_only"}[kind]
+        return m.OneShot(nid, nid, child, None, policy)
     raise ValueError(f"unknown oracle kind {kind!r}")
 
 

@@ -41,9 +41,28 @@ PY_KINDS = {k: w for k, w in ORACLE_KINDS.items() if k in ORACLE_PYTREES_KINDS}
 
 
 class Clock:
-    """The tick number the scripted leaves read."""
+    """The tick number the scripted leaves read, and a monotonic time for
+    py_trees' Timeout: the tick number plus a tiny step per reading (so a
+    tick's update() is later than its initialise())."""
 
     tick = 0
+    _reads = 0
+
+    def monotonic(self):
+        self._reads += 1
+        return self.tick + self._reads * 1e-9
+
+
+class FailureOnly:
+    """A OneShot policy py_trees does not name (BehaVerify's failure_only):
+    py_trees' OneShot only reads `policy.value`, the statuses that latch."""
+
+    value = [Status.FAILURE]
+
+
+ONE_SHOT = {"on_completion": py_trees.common.OneShotPolicy.ON_COMPLETION,
+            "on_successful_completion": py_trees.common.OneShotPolicy.ON_SUCCESSFUL_COMPLETION,
+            "failure_only": FailureOnly}
 
 
 class Scripted(py_trees.behaviour.Behaviour):
@@ -98,17 +117,31 @@ def to_pytrees(n: m.Node, case: OracleCase, clock: Clock):
             b = FORCE[(n.source, n.target)](n.name, child)
         elif isinstance(n, m.Repeat):
             b = py_trees.decorators.Repeat(n.name, child, num_success=n.n)
+        elif isinstance(n, m.Retry):
+            b = py_trees.decorators.Retry(n.name, child, num_failures=n.n)
+        elif isinstance(n, m.Timeout):
+            b = py_trees.decorators.Timeout(n.name, child, duration=n.n)  # time: Clock (ticks)
         elif isinstance(n, m.OneShot):
-            b = py_trees.decorators.OneShot(n.name, child, policy=py_trees.common.OneShotPolicy.ON_COMPLETION)
+            b = py_trees.decorators.OneShot(n.name, child, policy=ONE_SHOT[n.policy])
         else:
             raise AssertionError(f"no py_trees class for {type(n).__name__}")
     b.node_id = n.id
     return b
 
 
+@pytest.fixture(autouse=True)
+def _tick_clock(monkeypatch):
+    """py_trees' Timeout reads time.monotonic(): make it read the tick clock."""
+    monkeypatch.setattr(py_trees.decorators, "time", _CLOCK)
+
+
+_CLOCK = Clock()
+
+
 def run_pytrees(case: OracleCase) -> list[dict]:
     """Per tick: node id -> the status it returned (None: not ticked)."""
-    clock = Clock()
+    clock = _CLOCK
+    clock.tick = 0
     root = to_pytrees(case.model.root, case, clock)
     ids = [n.id for n in case.model.nodes()]
     out = []
@@ -163,12 +196,18 @@ def _kind(n):
         return n.kind + ("_memory" if n.memory else "")
     if isinstance(n, m.Parallel):
         return f"parallel {n.policy}" + (" memory" if n.memory else "")
+    if isinstance(n, m.OneShot):
+        return f"one_shot {n.policy}"
     return n.kind
 
 
 def _kind_word(k):
     return {"parallel_all": "parallel success_on_all", "parallel_all_memory": "parallel success_on_all memory",
-            "parallel_one": "parallel success_on_one"}.get(k, k)
+            "parallel_one": "parallel success_on_one",
+            "parallel_selected": "parallel success_on_selected",
+            "parallel_selected_memory": "parallel success_on_selected memory",
+            "one_shot": "one_shot on_completion", "one_shot_success": "one_shot on_successful_completion",
+            "one_shot_failure": "one_shot failure_only"}.get(k, k)
 
 
 # --------------------------------------------------------------------------- NuSMV

@@ -157,11 +157,11 @@ class Interpreter:
     @staticmethod
     def _has_memory(n) -> bool:
         return (isinstance(n, (m.Sequence, m.Selector, m.Parallel)) and n.memory) or isinstance(
-            n, (m.Repeat, m.OneShot))
+            n, (m.Repeat, m.Retry, m.Timeout, m.OneShot))
 
     @staticmethod
     def _memory_default(n):
-        if isinstance(n, (m.Sequence, m.Selector, m.Repeat)):
+        if isinstance(n, (m.Sequence, m.Selector, m.Repeat, m.Retry, m.Timeout)):
             return 0
         if isinstance(n, m.Parallel):
             return (False,) * len(n.children)
@@ -175,8 +175,10 @@ class Interpreter:
         for n in self.memory_nodes:
             if isinstance(n, (m.Sequence, m.Selector)):
                 out[n.id] = tuple(range(len(n.children)))
-            elif isinstance(n, m.Repeat):
+            elif isinstance(n, (m.Repeat, m.Retry)):
                 out[n.id] = tuple(range(max(n.n, 1)))
+            elif isinstance(n, m.Timeout):
+                out[n.id] = tuple(range(n.n + 1))
             elif isinstance(n, m.Parallel):
                 out[n.id] = tuple(itertools.product((False, True), repeat=len(n.children)))
             else:
@@ -408,11 +410,32 @@ class Interpreter:
                 return RUNNING
             return FAILURE
 
+        if isinstance(node, m.Retry):
+            s = self._node(node.child, t, mem)
+            if s == FAILURE:
+                count = mem[node.id] + 1
+                if count >= node.n:
+                    return FAILURE
+                t.new_mem[node.id] = count
+                return RUNNING
+            if s == RUNNING:
+                t.new_mem[node.id] = mem[node.id]
+            return s
+
+        if isinstance(node, m.Timeout):
+            s = self._node(node.child, t, mem)
+            if s != RUNNING:
+                return s
+            if mem[node.id] >= node.n:
+                return FAILURE  # stops the child (see _drop_stopped)
+            t.new_mem[node.id] = mem[node.id] + 1
+            return RUNNING
+
         if isinstance(node, m.OneShot):
             if mem[node.id] != "pending":
                 return mem[node.id]
             s = self._node(node.child, t, mem)
-            if s != RUNNING:
+            if s in node.latches:
                 t.new_mem[node.id] = s
             return s
 

@@ -11,6 +11,8 @@ Node memory values (per `NodeMemory`):
 * Sequence/Selector with memory: ``int`` — index of the child to start from;
 * Parallel with memory: ``tuple[bool, ...]`` — per child, already succeeded;
 * Repeat: ``int`` — successes so far (0..n-1);
+* Retry: ``int`` — failures so far (0..n-1);
+* Timeout: ``int`` — ticks of the run so far (0..n);
 * OneShot: ``'pending' | 'success' | 'failure'``.
 
 Monitor states are whatever the monitor object uses (an ``int`` for a
