@@ -1,0 +1,260 @@
+"""Lowering of checked model expressions to IR expressions.
+
+`Expressions.expr(e, env)` is an `ExprVisitor` over dsl/model.py's
+expression classes: `env` maps each model variable to the IR expression of
+its latest stage. Operators take their IR names from semantics.TO_IR; `abs`,
+`min` and `max` become `ite`s (folded with the inferred intervals). Set
+membership and table lookups are compiled to compact formulas: integer runs
+become range tests, a complement is used when smaller, tuple sets are split
+on their first coordinate (trying a few coordinate orders), and a table is a
+`case` over its result values with the commonest value as the default.
+"""
+from __future__ import annotations
+
+from ...dsl import model as M
+from ...errors import BtmError, InternalError
+from ...semantics import TO_IR, ExprVisitor
+from ..provenance import Provenance
+from ..ts import (
+    FALSE, TRUE, Case, Const, EnumT, IntT, Ite, Member, Op, Ref, and_, binop, eq, infer, ite, not_, or_, size,
+)
+
+
+class Expressions(ExprVisitor):
+    """Mixin of the lowering (needs `Symbols`)."""
+
+    def expr(self, e, env, spec=False):
+        """The IR expression of model expression `e`; `spec`: node-status atoms allowed."""
+        return self.visit(e, env, spec)
+
+    def visit_Lit(self, e, env, spec):
+        return self.val(e.value)
+
+    def visit_Var(self, e, env, spec):
+        if e.name not in env:
+            raise InternalError(f"variable {e.name} unknown to the lowering")
+        return env[e.name]
+
+    def visit_Unary(self, e, env, spec):
+        a = self.expr(e.arg, env, spec)
+        if e.op == "not":
+            return not_(a)
+        if e.op == "neg":
+            return Const(-a.value) if isinstance(a, Const) else Op("neg", (a,))
+        if e.op == "abs":
+            if isinstance(a, Const):
+                return Const(abs(a.value))
+            t = infer(a, self.types)
+            if t.lo >= 0:
+                return a
+            if t.hi <= 0:
+                return Op("neg", (a,))
+            return Ite(Op("lt", (a, Const(0))), Op("neg", (a,)), a)
+        raise InternalError(f"unary {e.op}")
+
+    def visit_Binary(self, e, env, spec):
+        a = self.expr(e.left, env, spec)
+        b = self.expr(e.right, env, spec)
+        op = TO_IR.get(e.op)
+        if op is not None:
+            return binop(op, a, b)
+        if e.op in ("min", "max"):
+            return self._min_max(e.op, self.share(a), self.share(b))
+        raise InternalError(f"binary {e.op}")
+
+    def _min_max(self, op, a, b):
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(min(a.value, b.value) if op == "min" else max(a.value, b.value))
+        ta, tb = infer(a, self.types), infer(b, self.types)
+        if op == "min":
+            if ta.hi <= tb.lo:
+                return a
+            if tb.hi <= ta.lo:
+                return b
+            return Ite(Op("le", (a, b)), a, b)
+        if ta.lo >= tb.hi:
+            return a
+        if tb.lo >= ta.hi:
+            return b
+        return Ite(Op("ge", (a, b)), a, b)
+
+    def visit_Ite(self, e, env, spec):
+        return ite(self.expr(e.cond, env, spec), self.expr(e.then, env, spec), self.expr(e.other, env, spec))
+
+    def visit_InSet(self, e, env, spec):
+        elems = [self.expr(x, env, spec) for x in e.elems]
+        if len(e.members) > 1:
+            elems = [self.share(x) for x in elems]
+        members = {tuple(self.sval(v) for v in t) for t in e.members}
+        return self.in_set(elems, members)
+
+    def visit_TableCall(self, e, env, spec):
+        return self.table_call(e, env, spec)
+
+    def visit_NodeStatus(self, e, env, spec):
+        if not spec:
+            raise InternalError("node status outside a spec")
+        if e.node not in self.ts.nodes:
+            raise BtmError(f"unknown node {e.node!r} in a spec", e.loc)
+        st, act = self.ts.nodes[e.node]
+        a = self._sref(act)
+        if e.status == "active":
+            return a
+        return and_(a, eq(self._sref(st), Const(self.ts.symbol_names[e.status])))
+
+    def generic_visit(self, e, *args, **kw):
+        raise InternalError(f"cannot lower {type(e).__name__}")
+
+    def share(self, x):
+        """A non-trivial sub-expression used several times in what we build: one define."""
+        if isinstance(x, (Const, Ref)) or size(x) < 4:
+            return x
+        hit = self.shared.get(x)
+        if hit is None:
+            self.n_shared += 1
+            hit = self.shared[x] = Ref(self.define(f"e{self.n_shared}", x, prov=Provenance("aux", detail="shared sub-expression")))
+        return hit
+
+    # -- set membership -------------------------------------------------------
+    def member(self, e, values, dom=None):
+        """`e in values`, compactly (ranges for integer runs, complements)."""
+        if dom is None:
+            dom = self._dom(e)
+        vs = set(values)
+        if dom is not None:
+            vs &= set(dom)
+            if not vs:
+                return FALSE
+            if len(vs) == len(dom):
+                return TRUE
+        if isinstance(e, Const):
+            return Const(e.value in vs)
+        if dom is not None and all(isinstance(v, bool) for v in dom):
+            return e if True in vs else not_(e)
+        pos = self._member_plain(e, sorted(vs, key=sortkey), dom)
+        if dom is not None and len(dom) - len(vs) <= len(vs):
+            neg = not_(self._member_plain(e, [v for v in dom if v not in vs], dom))
+            if size(neg) < size(pos):
+                return neg
+        return pos
+
+    def _member_plain(self, e, vs, dom):
+        if len(vs) == 1:
+            return eq(e, Const(vs[0]))
+        if all(isinstance(v, int) and not isinstance(v, bool) for v in vs):
+            lo_d = min(dom) if dom else None
+            hi_d = max(dom) if dom else None
+            parts, singles = [], []
+            for run in runs(sorted(vs)):
+                if len(run) >= 3:
+                    lo, hi = run[0], run[-1]
+                    conds = []
+                    if lo_d is None or lo > lo_d:
+                        conds.append(Op("ge", (e, Const(lo))))
+                    if hi_d is None or hi < hi_d:
+                        conds.append(Op("le", (e, Const(hi))))
+                    parts.append(and_(*conds))
+                else:
+                    singles.extend(run)
+            if singles:
+                parts.append(eq(e, Const(singles[0])) if len(singles) == 1 else Member(e, tuple(singles)))
+            return or_(*parts)
+        return Member(e, tuple(vs))
+
+    def _dom(self, e):
+        t = infer(e, self.types)
+        if isinstance(t, IntT):
+            if t.sparse is None and t.hi - t.lo > 100000:
+                return None
+            return list(t.values())
+        if isinstance(t, EnumT) and t.name == "?":
+            return None
+        return list(t.values())
+
+    def in_set(self, elems, members: set):
+        doms = [self._dom(x) for x in elems]
+        ms = {m for m in members if all(d is None or m[i] in d for i, d in enumerate(doms))}
+        if len(elems) == 1:
+            return self.member(elems[0], {m[0] for m in ms}, doms[0])
+        orders = [list(range(len(elems)))]
+        if self.opts.permute_sets and len(elems) > 1:
+            orders.append(orders[0][::-1])
+            if len(elems) > 3:
+                h = len(elems) // 2
+                orders.append(orders[0][h:] + orders[0][:h])
+        best = None
+        for order in orders:
+            f = self._tuple_set([elems[i] for i in order], {tuple(m[i] for i in order) for m in ms},
+                                [doms[i] for i in order])
+            if best is None or size(f) < size(best):
+                best = f
+        return best
+
+    def _tuple_set(self, elems, ms, doms):
+        if not ms:
+            return FALSE
+        if len(elems) == 1:
+            return self.member(elems[0], {m[0] for m in ms}, doms[0])
+        rest: dict = {}
+        for m in ms:
+            rest.setdefault(m[0], set()).add(m[1:])
+        groups: dict = {}
+        for v, r in rest.items():
+            groups.setdefault(frozenset(r), []).append(v)
+        parts = []
+        for r, vs in sorted(groups.items(), key=lambda kv: sortkey(min(kv[1], key=sortkey))):
+            parts.append(and_(self.member(elems[0], vs, doms[0]), self._tuple_set(elems[1:], set(r), doms[1:])))
+        return or_(*parts)
+
+    # -- tables ----------------------------------------------------------------
+    def table_call(self, e: M.TableCall, env, spec):
+        table: M.Table = self.model.tables[e.table]
+        args = tuple(self.share(self.expr(a, env, spec)) for a in e.args)
+        key = (e.table, args)
+        if key in self.table_cache:
+            return self.table_cache[key]
+        rtype = self.conv_type(table.result)
+        if all(isinstance(a, Const) for a in args):
+            v = table.lookup(tuple(self.decode.get(a.value, a.value) for a in args))
+            out = self.val(v)
+            self.table_cache[key] = out
+            return out
+        groups: dict = {}
+        for k, v in table.rows.items():
+            groups.setdefault(self.sval(v), set()).add(tuple(self.sval(x) for x in k))
+        if table.default is not None:
+            default = self.sval(table.default)
+            groups.pop(default, None)
+        else:
+            default = max(groups, key=lambda v: (len(groups[v]), str(v)))
+            groups.pop(default)
+        arms = []
+        for v in sorted(groups, key=lambda v: (-len(groups[v]), str(v))):
+            cond = self.in_set(list(args), groups[v])
+            if cond != FALSE:
+                arms.append((cond, Const(v)))
+        expr = Case(tuple(arms), Const(default)) if arms else Const(default)
+        n = self.table_count[e.table] = self.table_count.get(e.table, 0) + 1
+        prov = Provenance("aux", detail=f"table {e.table} call {n}")
+        if len(table.rows) >= self.opts.table_invar_rows and arms:
+            out = Ref(self.aux_var(f"{e.table}_call{n}", expr, rtype, prov, comment=f"lookup {e.table}"))
+        else:
+            out = Ref(self.define(f"{e.table}_call{n}", expr, rtype, prov, comment=f"lookup {e.table}"))
+        self.table_cache[key] = out
+        return out
+
+
+def runs(vs):
+    """Maximal runs of consecutive integers in the sorted list vs."""
+    run = [vs[0]]
+    for v in vs[1:]:
+        if v == run[-1] + 1:
+            run.append(v)
+        else:
+            yield run
+            run = [v]
+    yield run
+
+
+def sortkey(v):
+    return (0, v, "") if isinstance(v, (int, bool)) else (1, 0, str(v))

@@ -1,0 +1,81 @@
+"""Lowering of statements: every write is a stage, every choice a free variable.
+
+A write to `var` makes the stage ``<var>_s<k>`` = ``run ? value : previous
+stage`` where `run` is the statement's run condition (its node is active
+and the enclosing `if` conditions hold); later reads see the latest stage.
+"""
+from __future__ import annotations
+
+from ...dsl import model as M
+from ...errors import InternalError
+from ..provenance import Provenance
+from ..ts import BOOL, TRUE, ChoiceVar, Const, EnumT, IntT, Ref, and_, domain, eq, int_type_of, ite, not_, or_
+from .symbols import with_map
+
+
+class Statements:
+    """Mixin of the lowering (needs `Symbols`, `Expressions`, `Monitors`)."""
+
+    def stage(self, var, stmt, node, rc, value, env):
+        """A new stage of `var`: `value` when rc holds, else the previous stage."""
+        k = self.stage_count[var] = self.stage_count.get(var, 0) + 1
+        prev = env[var]
+        typ = self.conv_type(self.model.variables[var].type)
+        name = self.define(f"{var}_s{k}", ite(rc, value, prev), typ,
+                           Provenance("stage", var=var, node=node.id if node else None, stmt=stmt.id, stage=k))
+        self.ts.variables[var].stages.append((stmt.id, node.id if node else None, name))
+        env = dict(env)
+        env[var] = Ref(name)
+        return env
+
+    def ran(self, s, node, rc, monitor=None):
+        """`ran_<stmt>`: statement s runs in this tick (traces show only the choices
+        and monitor steps of statements that ran)."""
+        self.define(f"ran_{s.id}", rc, BOOL, Provenance("aux", monitor=monitor, stmt=s.id,
+                                                        node=node.id if node else None, detail="ran"),
+                    comment=f"{s.id} runs in this tick")
+
+    def stmts(self, body, rc, pc, env, node, returns) -> dict:
+        """rc: run condition (node active and path); pc: path condition inside the node."""
+        for s in body:
+            if isinstance(s, M.Assign):
+                env = self.stage(s.var, s, node, rc, self.expr(s.expr, env), env)
+            elif isinstance(s, M.Choose):
+                env = self.stage(s.var, s, node, rc, self._choice(s, node, rc), env)
+            elif isinstance(s, M.If):
+                c = self.expr(s.cond, env)
+                if not isinstance(c, (Const, Ref)):
+                    c = Ref(self.define(f"c_{s.id}", c, BOOL, Provenance("aux", node=node.id if node else None, stmt=s.id,
+                                                                         detail="if condition")))
+                env = self.stmts(s.then, and_(rc, c), and_(pc, c), env, node, returns)
+                env = self.stmts(s.other, and_(rc, not_(c)), and_(pc, not_(c)), env, node, returns)
+            elif isinstance(s, M.Return):
+                returns.append((pc, self.expr(s.status, env)))
+            elif isinstance(s, M.MonitorStmt):
+                env = self.monitor_stmt(s, rc, env, node)
+            else:
+                raise InternalError(f"unknown statement {s!r}")
+        return env
+
+    def _choice(self, s: M.Choose, node, rc):
+        """The value a `choose` statement writes: a constant, or a fresh choice variable."""
+        vals = tuple(self.sval(v) for v in s.values)
+        if len(set(vals)) == 1:
+            return Const(vals[0])
+        typ = self.conv_type(self.model.variables[s.var].type)
+        if isinstance(typ, IntT):
+            typ = int_type_of(vals)
+        elif isinstance(typ, EnumT):
+            typ = EnumT(typ.name, tuple(m for m in typ.members if m in vals))
+        name = self.namer.fresh(f"ch_{s.choice}")
+        self.ts.choices.append(ChoiceVar(name, typ, f"choice of {s.id}"))
+        self.types[name] = typ
+        self.prov[name] = with_map(Provenance("choice", var=s.var, stmt=s.id, node=node.id if node else None,
+                                              detail=s.choice), self.dmap(typ))
+        value = Ref(name)
+        self.ran(s, node, rc)
+        if self.opts.pin_unused_choices and rc != TRUE:
+            # a choice matters only when its statement runs: elsewhere pin it to one
+            # value, so the reachable set does not carry every irrelevant value
+            self.ts.invars.append(or_(rc, eq(value, Const(domain(typ)[0]))))
+        return value
