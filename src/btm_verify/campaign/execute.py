@@ -96,7 +96,7 @@ def _run_on_dask(client, pending, keys, campaign, cache, progress, results) -> N
                                                                             event[1]["worker"]))
     futures = []
     for job in pending:
-        fut = client.submit(run_job, job, campaign, keys[job.index],
+        fut = client.submit(run_job, job, campaign, keys[job.index], priority=_size(job),
                             key=f"btm-verify-{campaign}-{job.index}", pure=False)
         by_key[fut.key] = job
         futures.append(fut)
@@ -109,6 +109,11 @@ def _run_on_dask(client, pending, keys, campaign, cache, progress, results) -> N
         raise
     finally:
         client.unsubscribe_topic(topic(campaign))
+
+
+def _size(job) -> int:
+    """Dask priority: bigger models first (they take longest), for a shorter campaign."""
+    return len(job.files.data) + sum(len(d) for _, d in job.files.includes)
 
 
 def _outcome(fut, job, keys) -> JobResult:

@@ -1,4 +1,4 @@
-"""The campaign's outputs: the summary table, the JSON document, the JUnit cases."""
+"""The campaign's outputs: the summary table, the totals line, the JSON document."""
 from __future__ import annotations
 
 import json
@@ -7,7 +7,6 @@ from collections import Counter
 from rich.table import Table
 from rich.text import Text
 
-from .junit import Case
 from .progress import STYLE
 
 #: table columns shown only when the campaign varies them
@@ -48,18 +47,3 @@ def campaign_json(plan_name: str, jobs, results, wall: float, where: str) -> str
         "jobs": [dict(res.to_dict(), label=job.label) for job, res in zip(jobs, results)],
     }
     return json.dumps(data, indent=2, default=str) + "\n"
-
-
-def junit_cases(plan_name: str, jobs, results) -> dict[str, list[Case]]:
-    """One JUnit suite per model; a case per (spec, monitor setting, options)."""
-    suites: dict[str, list[Case]] = {}
-    for job, res in zip(jobs, results):
-        dims = job.dimensions()
-        extra = [f"{c}={dims[c]}" for c in OPTIONAL if dims[c] not in ("dfa", "auto")]
-        name = f"{job.spec} [{job.variant}]" + (f" {' '.join(extra)}" if extra else "")
-        output = f"{res.method} on {res.engine}, {res.seconds:.2f} s" if res.method else ""
-        if res.where:
-            output += f"; counterexample: {res.where}, confirmed by the interpreter"
-        suites.setdefault(f"{plan_name}.{job.model_name}", []).append(
-            Case(name, job.model_name, res.verdict, res.wall, res.message, output))
-    return suites

@@ -57,6 +57,8 @@ def _checked(job, path: Path, base: dict, started: float) -> JobResult:
 
     out = check_spec(str(path), job.spec, job.without, job.encoding, job.engine, job.method,
                      job.bound, job.timeout, job.translator)
+    if out.trace is not None:
+        out.trace["file"] = job.model  # not the worker's temporary copy
     return JobResult(verdict=out.verdict, kind=out.kind, method=out.method, engine=out.engine,
                      seconds=out.seconds, bound=out.bound, message=out.message, trace=out.trace,
                      ticks=out.ticks, lasso=out.lasso, wall=time.monotonic() - started, **base)

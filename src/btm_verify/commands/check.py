@@ -14,6 +14,7 @@ import time
 from rich.table import Table
 
 from .. import api, terminal
+from ..campaign.session import add_execution_arguments, check_campaign, wants_campaign
 from ..engines.base import timeout_arg, timeout_help
 from ..outputs import Outputs
 from ..traces.render import render
@@ -36,9 +37,14 @@ def add_arguments(p):
     p.add_argument("--html", metavar="PATH", help="write an interactive HTML report (one self-contained file)")
     p.add_argument("--junit", metavar="PATH", help="write JUnit XML for CI: one test case per spec")
     add_force_argument(p)
+    # several models, or --without-monitor each/none/all: a campaign (docs/campaigns.md)
+    p.add_argument("more_files", nargs="*", metavar="FILE", help="more .bt models, checked as a campaign")
+    add_execution_arguments(p, where="with several models or each/none/all: ")
 
 
 def run(args) -> int:
+    if wants_campaign(args):
+        return check_campaign(args)
     console, err = terminal.console(), terminal.console(stderr=True)
     started = time.monotonic()
     with err.status(Elapsed("building the model")):
