@@ -79,7 +79,8 @@ def trace_tree(traces: list[dict]) -> list[dict]:
                                         "parent": parent, "detail": "", "line": None, "col": None}
                     siblings = order.setdefault(parent, [])
                     after = last_child.get(parent)
-                    siblings.insert(siblings.index(after) + 1 if after in siblings else len(siblings), run["id"])
+                    # right after the sibling that ran before it in this tick (first if none did)
+                    siblings.insert(siblings.index(after) + 1 if after in siblings else 0, run["id"])
                     order.setdefault(run["id"], [])
                 last_child[parent] = run["id"]
                 stack.append(run["id"])
