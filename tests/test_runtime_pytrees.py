@@ -148,7 +148,7 @@ class RandomModel:
                 return m.Check(i, i, self.bool_expr())
             i = self.nid("act")
             return m.Action(i, i, tuple(self.stmts(owner=i)))
-        kind = r.choice(["seq", "sel", "par", "inv", "force", "repeat", "oneshot"])
+        kind = r.choice(["seq", "sel", "par", "inv", "force", "repeat", "oneshot", "retry", "timeout"])
         i = self.nid(kind)
         if kind in ("seq", "sel", "par"):
             kids = tuple(self.node(depth - 1) for _ in range(r.randint(1, 3)))
@@ -157,16 +157,22 @@ class RandomModel:
                 return m.Sequence(i, i, kids, memory=mem)
             if kind == "sel":
                 return m.Selector(i, i, kids, memory=mem)
-            return m.Parallel(i, i, kids, policy=r.choice(["success_on_all", "success_on_one"]), memory=mem)
+            policy = r.choice(["success_on_all", "success_on_one", "success_on_one_or_all_fail",
+                               "success_on_selected"])
+            selected = tuple(sorted(r.sample(range(len(kids)), r.randint(1, len(kids))))) \
+                if policy == "success_on_selected" else ()
+            return m.Parallel(i, i, kids, policy=policy, memory=mem, selected=selected)
         child = self.node(depth - 1)
         if kind == "inv":
             return m.Inverter(i, i, child)
         if kind == "force":
             src, dst = r.sample(["success", "failure", "running"], 2)
             return m.Force(i, i, child, src, dst)
-        if kind == "repeat":
-            return m.Repeat(i, i, child, r.randint(1, 3))
-        return m.OneShot(i, i, child)
+        if kind in ("repeat", "retry", "timeout"):
+            cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[kind]
+            return cls(i, i, child, r.randint(1, 3))
+        return m.OneShot(i, i, child, policy=r.choice(["on_completion", "on_successful_completion",
+                                                       "failure_only"]))
 
     def build(self):
         root = self.node(3)
@@ -185,7 +191,7 @@ class RandomModel:
 def test_random_models_match_interpreter(tmp_path):
     n_checked = 0
     kinds = set()
-    for seed in range(60):
+    for seed in range(80):
         model, monitors = RandomModel(seed).build()
         kinds |= {type(n).__name__ + ("M" if getattr(n, "memory", False) else "") for n in model.nodes()}
         d = tmp_path / str(seed)
@@ -195,7 +201,28 @@ def test_random_models_match_interpreter(tmp_path):
         n_checked += 1
     # the random models cover every node type, with and without memory
     assert {"Sequence", "SequenceM", "Selector", "SelectorM", "Parallel", "ParallelM", "Inverter", "Force",
-            "Repeat", "OneShot", "Check", "Action"} <= kinds
+            "Repeat", "Retry", "Timeout", "OneShot", "Check", "Action"} <= kinds
+
+
+HOSTILE = ("__init__", "name", "get", "set", "register_key", "_x", "esc_name", "namespace", "id")
+
+
+def test_hostile_variable_names_are_escaped_on_the_blackboard(tmp_path):
+    """Variables named like the blackboard client's attributes keep their own
+    values (issue 11 item 4): each action increments one of them."""
+    ints = {n: m.Variable(n, INT, False, k % 4) for k, n in enumerate(HOSTILE)}
+    acts = []
+    for k, n in enumerate(HOSTILE):
+        v = Var(n, INT)
+        nxt = Ite(Binary("<", v, Lit(3, INT), BOOL), Binary("+", v, Lit(1, INT), INT), Lit(0, INT), INT)
+        acts.append(m.Action(f"inc{k}", f"inc{k}", (m.Assign(f"inc{k}#1", n, nxt),)))
+    model = m.Model("hostile", "<test>", {}, ints, {}, {}, m.Sequence("s", "s", tuple(acts)))
+    pkg = import_built(model, {}, tmp_path)
+    compare_traces(model, {}, pkg, seed=0, ticks=6)
+    tree = pkg.Tree(pkg.RandomEnvironment(0))
+    rec = tree.tick()
+    assert rec.values == {n: (k % 4 + 1) % 4 for k, n in enumerate(HOSTILE)}
+    assert tree.ctx.bb.name != 1 and callable(tree.ctx.bb.get)  # the client itself is intact
 
 
 # --------------------------------------------------------------------------- .bt models

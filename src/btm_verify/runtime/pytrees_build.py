@@ -9,12 +9,16 @@
                      the tree, the environment update, class Tree
     __main__.py      `python -m <package> --ticks N --seed S [--env random|grid]`
 
-Node mapping: check/action -> `_support.Leaf` subclasses; sequence/selector
-without memory -> py_trees.composites.Sequence/Selector(memory=False);
-success_on_all parallel without memory -> py_trees Parallel(SuccessOnAll(
-synchronise=False)); inverter -> py_trees Inverter; X_is_Y -> py_trees'
-FailureIsSuccess & co.; memory composites, other parallels, repeat and
-one_shot -> custom behaviours (see `_support.DEVIATIONS` for why).
+Node mapping (docs/semantics.md): check/action -> `_support.Leaf` subclasses;
+every other kind is py_trees' own class: sequence/selector [memory] ->
+composites.Sequence/Selector(memory=...); parallel success_on_all [memory] /
+success_on_one / success_on_selected -> composites.Parallel with
+SuccessOnAll(synchronise=memory) / SuccessOnOne / SuccessOnSelected;
+inverter, X_is_Y, repeat, retry, one_shot -> decorators.Inverter,
+FailureIsSuccess & co., Repeat, Retry, OneShot(policy). Only two are
+btm-verify's own: `timeout n` (ticks; py_trees' Timeout reads the clock)
+and parallel success_on_one_or_all_fail (no py_trees policy); both
+subclass py_trees' classes and stop/reset like them.
 """
 from __future__ import annotations
 
@@ -145,28 +149,44 @@ class _Gen:
         sub = ind + "    "
         if isinstance(n, (m.Check, m.Action)):
             return f"{self.leaf_class(n)}({name}, {nid}, ctx)"
-        if isinstance(n, (m.Sequence, m.Selector, m.Parallel)):
+        if isinstance(n, m.COMPOSITES):
             kids = "[\n" + "".join(f"{sub}{self.node(c, sub)},\n" for c in n.children) + ind + "]"
             if isinstance(n, m.Parallel):
-                if n.policy == "success_on_all" and not n.memory:
-                    return (f"rt._tag(py_trees.composites.Parallel({name}, policy=py_trees.common.ParallelPolicy."
-                            f"SuccessOnAll(synchronise=False), children={kids}), {nid}, ctx)")
-                return f"rt.BtmParallel({name}, {nid}, ctx, {kids}, policy={n.policy!r}, memory={n.memory})"
+                return self.parallel(n, name, nid, kids)
             kind = "Sequence" if isinstance(n, m.Sequence) else "Selector"
-            if n.memory:
-                return f"rt.Memory{kind}({name}, {nid}, ctx, {kids})"
-            return f"rt._tag(py_trees.composites.{kind}({name}, memory=False, children={kids}), {nid}, ctx)"
-        child = self.node(n.child, sub) if isinstance(n, m.DECORATORS) else None
+            return f"rt._tag(py_trees.composites.{kind}({name}, memory={n.memory}, children={kids}), {nid}, ctx)"
+        child = self.node(n.child, sub)
+        dec = "py_trees.decorators"
         if isinstance(n, m.Inverter):
-            return f"rt._tag(py_trees.decorators.Inverter({name}, {child}), {nid}, ctx)"
-        if isinstance(n, m.Force):
-            if n.source == n.target:
-                return f"rt._tag(py_trees.decorators.PassThrough({name}, {child}), {nid}, ctx)"
-            return f"rt._tag(rt.FORCE[({n.source!r}, {n.target!r})]({name}, {child}), {nid}, ctx)"
-        if isinstance(n, m.Repeat):
-            return f"rt.BtmRepeat({name}, {nid}, ctx, {child}, {n.n})"
-        if isinstance(n, m.OneShot):
-            return f"rt.BtmOneShot({name}, {nid}, ctx, {child})"
+            b = f"{dec}.Inverter({name}, {child})"
+        elif isinstance(n, m.Force):
+            b = f"{dec}.PassThrough({name}, {child})" if n.source == n.target else \
+                f"rt.FORCE[({n.source!r}, {n.target!r})]({name}, {child})"
+        elif isinstance(n, m.Repeat):
+            b = f"{dec}.Repeat({name}, {child}, num_success={n.n})"
+        elif isinstance(n, m.Retry):
+            b = f"{dec}.Retry({name}, {child}, num_failures={n.n})"
+        elif isinstance(n, m.Timeout):
+            b = f"rt.TickTimeout({name}, {child}, {n.n})"
+        elif isinstance(n, m.OneShot):
+            b = f"{dec}.OneShot({name}, {child}, policy=rt.ONE_SHOT[{n.policy!r}])"
+        else:
+            raise BtmError(f"cannot build node {type(n).__name__}")
+        return f"rt._tag({b}, {nid}, ctx)"
+
+    @staticmethod
+    def parallel(n: m.Parallel, name: str, nid: str, kids: str) -> str:
+        if n.policy == "success_on_one_or_all_fail":
+            return f"rt._tag(rt.SuccessOnOneOrAllFail({name}, {kids}), {nid}, ctx)"
+        if n.policy == "success_on_selected":
+            return f"rt._tag(rt.selected_parallel({name}, {kids}, {tuple(n.selected)!r}, {n.memory}), {nid}, ctx)"
+        pol = "py_trees.common.ParallelPolicy."
+        policy = {"success_on_all": f"{pol}SuccessOnAll(synchronise={n.memory})",
+                  "success_on_one": f"{pol}SuccessOnOne()"}.get(n.policy)
+        if policy is None:
+            raise BtmError(f"cannot build parallel policy {n.policy!r}")
+        return f"rt._tag(py_trees.composites.Parallel({name}, policy={policy}, children={kids}), {nid}, ctx)"
+
         raise BtmError(f"cannot build node {type(n).__name__}")
 
 
@@ -269,6 +289,8 @@ class Tree:
         ticked = prerequisite(ctx)
         if ticked:
             self.bt.tick()
+        elif self.root.status != py_trees.common.Status.INVALID:
+            self.root.stop(py_trees.common.Status.INVALID)  # not ticked: running nodes forget
         environment_update(ctx)
         rec = TickRecord(ctx.tick_no, dict(ctx.statuses), ctx.values(), ticked)
         ctx.tick_no += 1

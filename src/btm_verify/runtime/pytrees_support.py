@@ -8,8 +8,8 @@ so the package needs only py_trees. It provides:
   environment, the monitor objects, the tick number and the statuses of the
   current tick.
 * `Leaf`: base of generated checks and actions (py_trees Behaviour).
-* Composites and decorators that implement btm-verify's semantics
-  (dsl/model.py) where py_trees' own differ (see `DEVIATIONS`).
+* The two node classes py_trees lacks (`SuccessOnOneOrAllFail`,
+  `TickTimeout`) and the one_shot policy table (see `DEVIATIONS`).
 * `Environment`, `RandomEnvironment`, `ScriptedEnvironment`, `GridEnvironment`.
 """
 from __future__ import annotations
@@ -24,33 +24,27 @@ TO_PY = {"success": Status.SUCCESS, "failure": Status.FAILURE, "running": Status
 FROM_PY = {v: k for k, v in TO_PY.items()}
 
 DEVIATIONS = """
-Where btm-verify's semantics differ from py_trees 2.x (and what the generated code does):
+Where a generated tree differs from a hand-written py_trees 2.x tree (and why):
 
 1. Statements after `return`: an action's status is decided by the first
    `return` that runs, but the statements after it still run in the same tick.
    (An action is one py_trees Behaviour whose update() runs the whole body.)
-2. Sequence/selector with memory: the memory (index of the running child) is
-   kept iff the node was ticked in the previous tick and returned running;
-   py_trees keeps it until the node is stopped, which does not happen when the
-   tree is skipped (false prerequisite) or when a parent never reaches it.
-   -> MemorySequence / MemorySelector.
-3. Parallel success_on_one: ours is success if any child succeeds, else
-   running if any runs, else failure; py_trees' SuccessOnOne returns failure
-   as soon as any child fails. Parallel with memory: a child that succeeded
-   since the parallel started running is not ticked again and counts as
-   success (py_trees' `synchronise` only exists for SuccessOnAll and forgets on
-   stop). -> BtmParallel for both; plain success_on_all uses py_trees'
-   Parallel(SuccessOnAll(synchronise=False)), which agrees.
-4. Repeat n: counts the child's successes while the repeat keeps returning
-   running in consecutive ticks (same forgetting rule as 2); py_trees'
-   Repeat resets only in initialise(). -> BtmRepeat.
-5. OneShot: once the child completed, the decorator returns that status
-   forever and never ticks the child again (py_trees' Decorator.tick always
-   ticks the child first). -> BtmOneShot.
-6. Environment statements run after the root's tick, also when the
+2. The prerequisite: when it is false the root is not ticked and is stopped
+   (stop(INVALID)), so running nodes forget their memory as if a parent had
+   stopped them (py_trees has no prerequisite).
+3. `timeout n` counts ticks (TickTimeout), not seconds: py_trees' Timeout
+   reads time.monotonic(), which a model checker cannot.
+4. parallel success_on_one_or_all_fail is btm-verify's own policy
+   (SuccessOnOneOrAllFail); one_shot failure_only is BehaVerify's (a policy
+   object for py_trees' OneShot).
+5. Environment statements run after the root's tick, also when the
    prerequisite is false (then the root is not ticked at all).
-7. Writes outside a variable's domain raise ValueError (the model checker's
+6. Writes outside a variable's domain raise ValueError (the model checker's
    semantics has no such states).
+7. Blackboard keys: a variable whose name is an attribute of py_trees'
+   blackboard Client (`name`, `get`, `__init__`, ...), starts with `_` or
+   with `esc_` is stored under the key `esc_<name>` (`Context.key`).
+Every other node kind is py_trees' own class (docs/semantics.md).
 """
 
 
@@ -63,26 +57,37 @@ class Context:
         self.domains = domains  # var -> ('int', lo, hi) | ('set', values)
         self.namespace = f"/btm{next(self._instances)}"
         self.bb = py_trees.blackboard.Client(name=f"btm{self.namespace}", namespace=self.namespace)
-        for name in domains:
-            self.bb.register_key(key=name, access=py_trees.common.Access.WRITE)
+        hostile = set(dir(self.bb))
+        self.keys = {name: self.key(name, hostile) for name in domains}
+        for key in self.keys.values():
+            self.bb.register_key(key=key, access=py_trees.common.Access.WRITE)
         self.environment = environment
         self.monitors = monitors
         self.tick_no = 0
         self.statuses: dict = {}
 
+    @staticmethod
+    def key(name: str, hostile) -> str:
+        """The blackboard key of variable `name`: the name itself, or `esc_<name>`
+        if the name is an attribute of the blackboard client (`name`, `get`,
+        `__init__`, ...) or starts with `_` or `esc_` (so the map is one-to-one)."""
+        if name in hostile or name.startswith(("_", "esc_")):
+            return "esc_" + name
+        return name
+
     # variables
     def get(self, name):
-        return self.bb.get(name)
+        return self.bb.get(self.keys[name])
 
     def set(self, name, value):
         d = self.domains[name]
         ok = (d[1] <= value <= d[2] and not isinstance(value, bool)) if d[0] == "int" else value in d[1]
         if not ok:
             raise ValueError(f"value {value!r} is outside the domain of {name}")
-        self.bb.set(name, value)
+        self.bb.set(self.keys[name], value)
 
     def values(self) -> dict:
-        return {n: self.bb.get(n) for n in self.domains}
+        return {n: self.get(n) for n in self.domains}
 
     # statements
     def choose(self, choice: str, var: str, values: tuple):
@@ -93,7 +98,7 @@ class Context:
 
     def monitor(self, name: str, mode: str, reset: str, variables: tuple):
         mon = self.monitors[name]
-        vals = {n: self.bb.get(n) for n in variables}
+        vals = {n: self.get(n) for n in variables}
         if mode == "test":
             return mon.test(vals)
         verdict = mon.step(vals)
@@ -123,124 +128,75 @@ def _tag(node, node_id, ctx):
     return node
 
 
-class _MemoryComposite(py_trees.composites.Composite):
-    STOP_ON = Status.FAILURE
-    DONE = Status.SUCCESS
+class SuccessOnOneOrAllFail(py_trees.composites.Parallel):
+    """parallel success_on_one_or_all_fail (btm-verify's own policy): success
+    if any child succeeds, else running if any runs, else failure. Ticks,
+    stops and resets exactly like py_trees' Parallel (stop(INVALID) on the
+    running children when it finishes)."""
 
-    def __init__(self, name, node_id, ctx, children):
-        super().__init__(name, children)
-        self.node_id, self.ctx = node_id, ctx
-        self._mem = 0
-        self._mem_tick = -2
-
-    def update(self):  # unused: tick() is overridden
-        return self.status
+    def __init__(self, name, children):
+        super().__init__(name, policy=py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=False),
+                         children=children)
 
     def tick(self):
-        start = self._mem if self._mem_tick == self.ctx.tick_no - 1 else 0
-        for i in range(start, len(self.children)):
-            child = self.children[i]
+        if self.status != Status.RUNNING:
+            for child in self.children:
+                if child.status != Status.INVALID:
+                    child.stop(Status.INVALID)
+            self.current_child = None
+            self.initialise()
+        for child in self.children:
             yield from child.tick()
-            if child.status == Status.RUNNING:
-                self._mem, self._mem_tick = i, self.ctx.tick_no
-                self.status = Status.RUNNING
-                yield self
-                return
-            if child.status == self.STOP_ON:
-                self.status = self.STOP_ON
-                yield self
-                return
-        self.status = self.DONE
+        sts = [c.status for c in self.children]
+        new = Status.SUCCESS if Status.SUCCESS in sts else Status.RUNNING if Status.RUNNING in sts \
+            else Status.FAILURE
+        self.current_child = self.children[-1]
+        if new != Status.RUNNING:
+            self.stop(new)
+        self.status = new
         yield self
 
 
-class MemorySequence(_MemoryComposite):
-    STOP_ON, DONE = Status.FAILURE, Status.SUCCESS
+def selected_parallel(name, children, selected: tuple, memory: bool):
+    """parallel success_on_selected(...): py_trees' Parallel with SuccessOnSelected
+    over the children at the `selected` indices (synchronise = memory)."""
+    policy = py_trees.common.ParallelPolicy.SuccessOnSelected([children[i] for i in selected],
+                                                              synchronise=memory)
+    return py_trees.composites.Parallel(name, policy=policy, children=children)
 
 
-class MemorySelector(_MemoryComposite):
-    STOP_ON, DONE = Status.SUCCESS, Status.FAILURE
+class TickTimeout(py_trees.decorators.Decorator):
+    """`timeout n`, counted in ticks: py_trees' Timeout with a clock that
+    advances one unit per tick of this node's run. The child's status passes
+    through in the first n ticks of a run; in tick n+1 a child still running
+    is stopped (stop(INVALID)) and the timeout returns failure."""
 
-
-class BtmParallel(py_trees.composites.Composite):
-    def __init__(self, name, node_id, ctx, children, policy: str, memory: bool):
-        super().__init__(name, children)
-        self.node_id, self.ctx = node_id, ctx
-        self.policy, self.memory = policy, memory
-        self._done = (False,) * len(children)
-        self._mem_tick = -2
-
-    def update(self):  # unused: tick() is overridden
-        return self.status
-
-    def tick(self):
-        already = self._done if self.memory and self._mem_tick == self.ctx.tick_no - 1 else (False,) * len(self.children)
-        sts = []
-        for done, child in zip(already, self.children):
-            if done:
-                sts.append(Status.SUCCESS)
-                continue
-            yield from child.tick()
-            sts.append(child.status)
-        if self.policy == "success_on_all":
-            res = Status.FAILURE if Status.FAILURE in sts else Status.RUNNING if Status.RUNNING in sts else Status.SUCCESS
-        else:
-            res = Status.SUCCESS if Status.SUCCESS in sts else Status.RUNNING if Status.RUNNING in sts else Status.FAILURE
-        if res == Status.RUNNING and self.memory:
-            self._done = tuple(a or s == Status.SUCCESS for a, s in zip(already, sts))
-            self._mem_tick = self.ctx.tick_no
-        self.status = res
-        yield self
-
-
-class BtmRepeat(py_trees.decorators.Decorator):
-    def __init__(self, name, node_id, ctx, child, n: int):
+    def __init__(self, name, child, n: int):
         super().__init__(name=name, child=child)
-        self.node_id, self.ctx, self.n = node_id, ctx, n
-        self._count = 0
-        self._mem_tick = -2
+        self.n = n
+        self.ticks = 0
 
-    def update(self):  # unused: tick() is overridden
-        return self.status
+    def initialise(self):
+        self.ticks = 0
 
-    def tick(self):
-        count = self._count if self._mem_tick == self.ctx.tick_no - 1 else 0
-        yield from self.decorated.tick()
-        s = self.decorated.status
-        if s == Status.SUCCESS:
-            count += 1
-            if count >= self.n:
-                self.status = Status.SUCCESS
-            else:
-                self._count, self._mem_tick = count, self.ctx.tick_no
-                self.status = Status.RUNNING
-        elif s == Status.RUNNING:
-            self._count, self._mem_tick = count, self.ctx.tick_no
-            self.status = Status.RUNNING
-        else:
-            self.status = Status.FAILURE
-        yield self
+    def update(self):
+        if self.decorated.status == Status.RUNNING and self.ticks >= self.n:
+            self.decorated.stop(Status.INVALID)
+            return Status.FAILURE
+        self.ticks += 1
+        return self.decorated.status
 
 
-class BtmOneShot(py_trees.decorators.Decorator):
-    def __init__(self, name, node_id, ctx, child):
-        super().__init__(name=name, child=child)
-        self.node_id, self.ctx = node_id, ctx
-        self.final = None
+class _FailureOnly:
+    """BehaVerify's one_shot failure_only as a py_trees OneShot policy (OneShot
+    reads only `policy.value`, the statuses that latch)."""
 
-    def update(self):  # unused: tick() is overridden
-        return self.status
+    value = [Status.FAILURE]
 
-    def tick(self):
-        if self.final is None:
-            yield from self.decorated.tick()
-            s = self.decorated.status
-            if s != Status.RUNNING:
-                self.final = s
-            self.status = s
-        else:
-            self.status = self.final
-        yield self
+
+ONE_SHOT = {"on_completion": py_trees.common.OneShotPolicy.ON_COMPLETION,
+            "on_successful_completion": py_trees.common.OneShotPolicy.ON_SUCCESSFUL_COMPLETION,
+            "failure_only": _FailureOnly}
 
 
 FORCE = {
