@@ -87,3 +87,22 @@ def test_replay_rejects_garbage(tmp_path):
     junk.write_text("{not json")
     run = cli("replay", junk)
     assert run.returncode == 2 and f"{junk}:1:2" in run.stderr
+
+
+def test_json_to_a_full_disk_is_one_line(nusmv):
+    run = cli("check", COUNTER, "--spec", "never_max", "--json", "/dev/full", "-q")
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and "cannot write /dev/full" in run.stderr
+
+
+def test_json_report_says_who_wrote_it_and_of_which_model(tmp_path, nusmv):
+    out = tmp_path / "r.json"
+    assert cli("check", COUNTER, "--spec", "never_max", "--json", out, "-q").returncode == 1
+    doc = json.loads(out.read_text())
+    assert doc["generator"] == "btm-verify" and len(doc["model_sha256"]) == 64
+    # ours, so a second run may replace it; a file of the user's may not be
+    assert cli("check", COUNTER, "--spec", "bounded", "--json", out, "-q").returncode == 0
+    notes = tmp_path / "notes.json"
+    notes.write_text('{"mine": 1}')
+    run = cli("check", COUNTER, "--spec", "bounded", "--json", notes, "-q")
+    assert run.returncode == 2 and "--force" in run.stderr and notes.read_text() == '{"mine": 1}'
