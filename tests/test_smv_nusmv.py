@@ -106,10 +106,11 @@ def test_parallel_success_on_all(nusmv, memory):
 
 
 def test_parallel_policies(nusmv):
+    """btm-verify's own success_on_one_or_all_fail (the old success_on_one) and success_on_all."""
     one = M.Parallel("one", "one", (action("S1", ret("S1#1", "success")), toggle("T1", "running", "failure", "t1")),
-                     "success_on_one")
+                     "success_on_one_or_all_fail")
     fails = M.Parallel("fails", "fails", (toggle("T2", "running", "failure", "t2"),
-                                          action("F2", ret("F2#1", "failure"))), "success_on_one")
+                                          action("F2", ret("F2#1", "failure"))), "success_on_one_or_all_fail")
     allp = M.Parallel("allp", "allp", (action("S3", ret("S3#1", "success")), action("F3", ret("F3#1", "failure"))))
     root = M.Parallel("root", "root", (one, fails, allp), "success_on_all")
     t2 = var("t2", BOOL)

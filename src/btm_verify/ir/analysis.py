@@ -89,22 +89,7 @@ def possible_statuses(root) -> dict:
             ps = [go(c) for c in n.children]
             if n.memory:
                 ps = [x | {S} if R in x else x for x in ps]  # done children count as success
-            p = set()
-            if n.policy == "success_on_all":
-                if any(F in x for x in ps):
-                    p.add(F)
-                if any(R in x for x in ps):
-                    p.add(R)
-                if all(S in x for x in ps):
-                    p.add(S)
-            else:
-                if any(S in x for x in ps):
-                    p.add(S)
-                if any(R in x for x in ps):
-                    p.add(R)
-                if all(F in x for x in ps):
-                    p.add(F)
-            p = frozenset(p)
+            p = parallel_statuses(n, ps)
         elif isinstance(n, M.Inverter):
             c = go(n.child)
             p = frozenset(INVERTED[x] for x in c)
@@ -117,6 +102,15 @@ def possible_statuses(root) -> dict:
             if S in c and n.n > 1:
                 p.add(R)
             p = frozenset(p)
+        elif isinstance(n, M.Retry):
+            c = go(n.child)
+            p = c | {R} if F in c and n.n > 1 else c
+        elif isinstance(n, M.Timeout):
+            c = go(n.child)
+            if R in c:
+                p = (c | {F}) if n.n >= 1 else (c - {R}) | {F}
+            else:
+                p = c
         elif isinstance(n, M.OneShot):
             p = go(n.child)
         else:
@@ -128,12 +122,49 @@ def possible_statuses(root) -> dict:
     return poss
 
 
+def parallel_statuses(n, ps: list) -> frozenset:
+    """The statuses a Parallel can return given its children's effective
+    possible statuses `ps` (a sound over-approximation; see dsl/model.Parallel)."""
+    def anyof(s, xs=ps):
+        return any(s in x for x in xs)
+
+    def allof(s, xs=ps):
+        return all(s in x for x in xs)
+
+    p = set()
+    if n.policy == "success_on_one_or_all_fail":
+        for s, possible in ((S, anyof(S)), (R, anyof(R)), (F, allof(F))):
+            if possible:
+                p.add(s)
+        return frozenset(p)
+    if anyof(F):
+        p.add(F)
+    if n.policy == "success_on_all":
+        done, undone = allof(S), anyof(R)
+    elif n.policy == "success_on_one":
+        done, undone = anyof(S), allof(R)
+    elif n.policy == "success_on_selected":
+        sel = [ps[i] for i in n.selected]
+        done, undone = allof(S, sel), anyof(R, sel)
+    else:
+        raise TypeError(f"unknown parallel policy {n.policy!r}")
+    if done:
+        p.add(S)
+    if undone:
+        p.add(R)
+    return frozenset(p)
+
+
 def has_memory(n, poss) -> bool:
     """Does this node need a memory state variable at all?"""
     if isinstance(n, (M.Sequence, M.Selector, M.Parallel)):
         return n.memory and any(R in poss[c.id] for c in n.children)
     if isinstance(n, M.Repeat):
         return n.n > 1 and S in poss[n.child.id]
+    if isinstance(n, M.Retry):
+        return n.n > 1 and F in poss[n.child.id]
+    if isinstance(n, M.Timeout):
+        return n.n >= 1 and R in poss[n.child.id]
     if isinstance(n, M.OneShot):
         return True
     return False
@@ -193,7 +224,7 @@ def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
                 if cont is not None:
                     definite = definite and poss[c.id] == frozenset([cont])
             return result
-        if isinstance(n, (M.Inverter, M.Force, M.Repeat)):
+        if isinstance(n, (M.Inverter, M.Force, M.Repeat, M.Retry, M.Timeout)):
             return node(n.child, must)
         if isinstance(n, M.OneShot):
             node(n.child, must)

@@ -21,15 +21,27 @@ S, F, R = analysis.S, analysis.F, analysis.R
 
 
 class Nodes:
-    """Mixin of the lowering (needs `Symbols`, `Expressions`, `Statements`)."""
+    """Mixin of the lowering (needs `Symbols`, `Expressions`, `Statements`).
 
-    def node(self, n, act, env) -> dict:
+    Every node is lowered with `alive`: the condition that all its ancestors
+    return running in this tick. A node that finishes (success or failure)
+    stops its running descendants, which resets their memory (py_trees
+    stop(INVALID)); so memory is kept only when the node is ticked, returns
+    running and `alive` holds — OneShot's latch excepted, which survives a stop."""
+
+    def node(self, n, act, env, alive=TRUE) -> dict:
         """Lower node n ticked when `act` holds; returns the variable stages after it."""
         act_name = self.define(f"act_{n.id}", act, BOOL, Provenance("active", node=n.id), comment=f"{n.kind} {n.name} is ticked")
         A = act if isinstance(act, Const) else Ref(act_name)
         st_name = self.namer.fresh(f"st_{n.id}")
         poss = self.poss[n.id]
-        status, env = self._node_body(n, A, env, st_name)
+        if R not in poss:
+            below = FALSE
+        elif len(poss) == 1:
+            below = alive
+        else:
+            below = and_(alive, eq(Ref(st_name), Const(R)))
+        status, env = self._node_body(n, A, env, alive, below)
         if len(poss) == 1:
             status = Const(next(iter(poss)))
         d = Define(st_name, STATUS_T, status, f"status of {n.kind} {n.name} (if ticked)")
@@ -50,7 +62,8 @@ class Nodes:
     def _act(self, n):
         return self._sref(self.ts.nodes[n.id][1])
 
-    def _node_body(self, n, A, env, st_name):
+    def _node_body(self, n, A, env, alive, below):
+        """(status expression, stages after n); `below`: alive for n's children."""
         if isinstance(n, M.Check):
             c = self.expr(n.cond, env)
             return ite(c, Const(S), Const(F)), env
@@ -64,24 +77,26 @@ class Nodes:
                     break
             return case(arms, Const(S)), env
         if isinstance(n, (M.Sequence, M.Selector)):
-            return self._seq_sel(n, A, env, st_name)
+            return self._seq_sel(n, A, env, alive, below)
         if isinstance(n, M.Parallel):
-            return self._parallel(n, A, env, st_name)
+            return self._parallel(n, A, env, alive, below)
         if isinstance(n, (M.Inverter, M.Force)):
-            env = self.node(n.child, A, env)
+            env = self.node(n.child, A, env, below)
             sc = self._st(n.child)
             if isinstance(n, M.Inverter):
                 mapping = dict(INVERTED)
             else:
                 mapping = {S: S, F: F, R: R, n.source: n.target}
             return map_status(sc, mapping), env
-        if isinstance(n, M.Repeat):
-            return self._repeat(n, A, env, st_name)
+        if isinstance(n, (M.Repeat, M.Retry)):
+            return self._counter(n, A, env, alive, below)
+        if isinstance(n, M.Timeout):
+            return self._timeout(n, A, env, alive, below)
         if isinstance(n, M.OneShot):
-            return self._one_shot(n, A, env, st_name)
+            return self._one_shot(n, A, env, below)
         raise InternalError(f"unknown node {n!r}")
 
-    def _seq_sel(self, n, A, env, st_name):
+    def _seq_sel(self, n, A, env, alive, below):
         cont = S if isinstance(n, M.Sequence) else F
         memory = analysis.has_memory(n, self.poss)
         mem = None
@@ -99,7 +114,7 @@ class Nodes:
                 pc, pst = prev
                 go_on = and_(pc, eq(pst, Const(cont)))
                 a = and_(A, or_(eq(M_, Const(i)), go_on)) if memory else go_on
-            env = self.node(c, a, env)
+            env = self.node(c, a, env, below)
             ca, cs = self._act(c), self._st(c)
             arms.append((and_(ca, ne(cs, Const(cont))), cs))
             prev = (ca, cs)
@@ -109,14 +124,14 @@ class Nodes:
                 marms = []
                 for i, c in enumerate(n.children):
                     if i > 0 and R in self.poss[c.id]:
-                        marms.append((and_(self._act(c), eq(self._st(c), Const(R))), Const(i)))
+                        marms.append((and_(alive, self._act(c), eq(self._st(c), Const(R))), Const(i)))
                 nxt = self.define(f"mem_{n.id}_next", case(marms, Const(0)), mem.type,
                                   Provenance("memory", node=n.id, detail="index_next"))
                 mem.next = Ref(nxt)
             self._after_status.append(latch)
         return status, env
 
-    def _parallel(self, n, A, env, st_name):
+    def _parallel(self, n, A, env, alive, below):
         memory = analysis.has_memory(n, self.poss)
         dones = []
         effs = []
@@ -128,22 +143,13 @@ class Nodes:
                 a = and_(A, not_(Ref(d.name)))
             else:
                 a = A
-            env = self.node(c, a, env)
+            env = self.node(c, a, env, below)
             cs = self._st(c)
             effs.append(ite(Ref(dones[i].name), Const(S), cs) if memory else cs)
-
-        def any_is(s):
-            return or_(*[eq(x, Const(s)) for x in effs])
-
-        if n.policy == "success_on_all":
-            status = case([(any_is(F), Const(F)), (any_is(R), Const(R))], Const(S))
-        elif n.policy == "success_on_one":
-            status = case([(any_is(S), Const(S)), (any_is(R), Const(R))], Const(F))
-        else:
-            raise BtmError(f"unknown parallel policy {n.policy!r}", n.loc)
+        status = parallel_status(n, effs)
         if memory:
             def latch(n=n, dones=dones):
-                keep = and_(self._act(n), eq(self._st(n), Const(R)))
+                keep = and_(alive, self._act(n), eq(self._st(n), Const(R)))
                 for i, (c, d) in enumerate(zip(n.children, dones)):
                     nxt = self.define(f"done_{n.id}_{i}_next", and_(keep, or_(Ref(d.name), eq(self._st(c), Const(S)))),
                                       BOOL, Provenance("memory", node=n.id, detail=f"done[{i}]_next"))
@@ -151,36 +157,78 @@ class Nodes:
             self._after_status.append(latch)
         return status, env
 
-    def _repeat(self, n, A, env, st_name):
-        env = self.node(n.child, A, env)
+    def _counter(self, n, A, env, alive, below):
+        """Repeat (counts successes) and Retry (counts failures): the n-th
+        counted status of the run passes, earlier ones return running."""
+        env = self.node(n.child, A, env, below)
         sc = self._st(n.child)
         if not analysis.has_memory(n, self.poss):
             return sc, env
+        counted = S if isinstance(n, M.Repeat) else F
+        what = "successes" if counted == S else "failures"
         cnt = self.state_var(f"cnt_{n.id}", IntT(0, n.n - 1), (0,), Provenance("memory", node=n.id, detail="count"),
-                             comment=f"repeat {n.name}: successes so far")
+                             comment=f"{n.kind} {n.name}: {what} so far")
         C = Ref(cnt.name)
-        status = case([(and_(eq(sc, Const(S)), eq(C, Const(n.n - 1))), Const(S)), (eq(sc, Const(S)), Const(R))], sc)
+        status = case([(and_(eq(sc, Const(counted)), eq(C, Const(n.n - 1))), Const(counted)),
+                       (eq(sc, Const(counted)), Const(R))], sc)
 
         def latch():
-            a = self._act(n)
-            nxt = case([(and_(a, eq(sc, Const(S)), Op("lt", (C, Const(n.n - 1)))), Op("add", (C, Const(1)))),
+            a = and_(alive, self._act(n))
+            nxt = case([(and_(a, eq(sc, Const(counted)), Op("lt", (C, Const(n.n - 1)))), Op("add", (C, Const(1)))),
                         (and_(a, eq(sc, Const(R))), C)], Const(0))
             cnt.next = Ref(self.define(f"cnt_{n.id}_next", nxt, cnt.type, Provenance("memory", node=n.id, detail="count_next")))
         self._after_status.append(latch)
         return status, env
 
-    def _one_shot(self, n, A, env, st_name):
+    def _timeout(self, n, A, env, alive, below):
+        """Timeout in ticks: a child still running in tick n+1 of the run fails."""
+        env = self.node(n.child, A, env, below)
+        sc = self._st(n.child)
+        if not analysis.has_memory(n, self.poss):
+            return (map_status(sc, {S: S, F: F, R: F}) if n.n < 1 else sc), env
+        tk = self.state_var(f"ticks_{n.id}", IntT(0, n.n), (0,), Provenance("memory", node=n.id, detail="count"),
+                            comment=f"timeout {n.name}: ticks the child has been running")
+        T = Ref(tk.name)
+        status = case([(and_(eq(sc, Const(R)), eq(T, Const(n.n))), Const(F))], sc)
+
+        def latch():
+            a = and_(alive, self._act(n), eq(sc, Const(R)), Op("lt", (T, Const(n.n))))
+            tk.next = Ref(self.define(f"ticks_{n.id}_next", case([(a, Op("add", (T, Const(1))))], Const(0)), tk.type,
+                                      Provenance("memory", node=n.id, detail="count_next")))
+        self._after_status.append(latch)
+        return status, env
+
+    def _one_shot(self, n, A, env, below):
         t = EnumT("OneShot", (self.ts.symbol_names["pending"], S, F))
         os_ = self.state_var(f"os_{n.id}", t, (t.members[0],), Provenance("memory", node=n.id, detail="oneshot"),
                              comment=f"one_shot {n.name}: pending or the child's final status")
         O = Ref(os_.name)
         pending = Const(t.members[0])
-        env = self.node(n.child, and_(A, eq(O, pending)), env)
+        env = self.node(n.child, and_(A, eq(O, pending)), env, below)
         sc, ca = self._st(n.child), self._act(n.child)
         status = case([(eq(O, pending), sc)], O)
-        nxt = case([(and_(ca, eq(sc, Const(S))), Const(S)), (and_(ca, eq(sc, Const(F))), Const(F))], O)
+        nxt = case([(and_(ca, eq(sc, Const(s))), Const(s)) for s in (S, F) if s in n.latches], O)
         os_.next = Ref(self.define(f"os_{n.id}_next", nxt, t, Provenance("memory", node=n.id, detail="oneshot_next")))
         return status, env
+
+
+def parallel_status(n, effs):
+    """A Parallel's status from its children's effective statuses (dsl/model.Parallel)."""
+    def any_is(s, xs=effs):
+        return or_(*[eq(x, Const(s)) for x in xs])
+
+    def all_are(s, xs):
+        return and_(*[eq(x, Const(s)) for x in xs])
+
+    if n.policy == "success_on_all":
+        return case([(any_is(F), Const(F)), (any_is(R), Const(R))], Const(S))
+    if n.policy == "success_on_one_or_all_fail":
+        return case([(any_is(S), Const(S)), (any_is(R), Const(R))], Const(F))
+    if n.policy == "success_on_one":
+        return case([(any_is(F), Const(F)), (any_is(S), Const(S))], Const(R))
+    if n.policy == "success_on_selected":
+        return case([(any_is(F), Const(F)), (all_are(S, [effs[i] for i in n.selected]), Const(S))], Const(R))
+    raise BtmError(f"unknown parallel policy {n.policy!r}", n.loc)
 
 
 def case(arms, default):
