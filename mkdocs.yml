@@ -23,3 +23,4 @@ nav:
   - Libraries: libraries.md
   - Drone scenario and benchmarks: drone-benchmarks.md
   # Topic pages by other helpers: one nav line each, below this comment.
+  - Node semantics (py_trees): semantics.md
