@@ -14,6 +14,7 @@ import pytest
 from btm_verify.dsl.model import MonitorDecl
 from btm_verify.errors import BtmError
 from btm_verify.runtime.c_monitor import generate_c_driver, generate_c_monitor
+from btm_verify.runtime.c_names import c_ident
 from btm_verify.runtime.python_monitor import load_python_monitor, monitor_variables
 from btm_verify.runtime.predicates import PyExpr, value_range
 from btm_verify.runtime.tables import mask_to_names, tables
@@ -58,7 +59,7 @@ def python_run(monitor, decl, ops):
 
 def c_run(monitor, decl, ops, tmp_path):
     h, c = generate_c_monitor(decl, monitor)
-    p = decl.name
+    p = c_ident(decl.name)  # the generated #include names the escaped prefix
     exe = rs.compile_c(tmp_path, {f"{p}_monitor.h": h, f"{p}_monitor.c": c,
                                   "driver.c": generate_c_driver(decl, monitor)})
     names = monitor_variables(decl, monitor)

@@ -53,12 +53,29 @@ def run(args) -> int:
             files[f"{p}_driver.c"] = lambda: generate_c_driver(decl, mon, model)
         api = f"{p}_reset / {p}_step / {p}_test / {p}_verdict on {p}_monitor_t"
     written = [outputs.file(out / name, f"-o ({name})") for name in files]
-    for path, make in zip(written, files.values()):
-        outputs.write_text(path, make())
+    texts = [make() for make in files.values()]
+    checked = check_generated(args.lang, dict(zip(files, texts)), class_name(decl.name))
+    for path, text in zip(written, texts):
+        outputs.write_text(path, text)
     n_states = mon.n_states if mon.encoding == "dfa" else len(mon.buchi.states)
     print(f"monitor {decl.name}: {mon.encoding} encoding, {n_states} states, {len(mon.atoms)} predicates, "
           f"reads {', '.join(monitor_variables(decl, mon, model)) or 'nothing'}")
     for path in written:
         print(f"  wrote {path} ({path.stat().st_size} bytes)")
     print(f"  API: {api}")
+    print(f"  checked: {checked}")
     return 0
+
+
+def check_generated(lang: str, texts: dict, cls: str) -> str:
+    """Compile (C) or load (Python) the generated files before they are written; broken
+    output is an InternalError (exit 2), never a silent exit 0."""
+    from ..runtime.c_monitor import C_CHECK_FLAGS, check_c_sources
+    from ..runtime.python_monitor import check_python_monitor
+
+    if lang == "python":
+        check_python_monitor(next(iter(texts.values())), cls)
+        return "the module imports and the class runs"
+    cc = check_c_sources(texts)
+    return f"compiles with {cc} {' '.join(C_CHECK_FLAGS[:-1])}" if cc else \
+        "not compiled (no C compiler found; set CC)"

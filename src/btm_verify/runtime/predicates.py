@@ -24,7 +24,7 @@ the dividend's sign (C's `/` and `%`; Python needs helpers).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 from ..dsl.model import (
     Binary,
@@ -44,6 +44,7 @@ from ..dsl.model import (
 from ..errors import BtmError
 from ..semantics import BOOL_RESULT, intervals
 from ..semantics import PY_HELPERS as SEMANTICS_PY_HELPERS
+from .c_names import c_ident, enum_macros
 
 BITSET_LIMIT = 1 << 20  # bits (128 KB of table at most)
 TABLE_LIMIT = 1 << 20  # entries
@@ -227,13 +228,29 @@ class PyModelExpr(PyExpr):
 # --------------------------------------------------------------------------- C
 
 
-def c_ident(s: str) -> str:
-    out = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in s)
-    return out if out and not out[0].isdigit() else "_" + out
-
-
 def enum_macro(enum: EnumType, member: str) -> str:
-    return f"BTM_{c_ident(enum.name).upper()}_{c_ident(member).upper()}"
+    """The index macro of one member, collisions inside its own enum resolved
+    (`CExpr.plan` also resolves those between the enums of one header)."""
+    return enum_macros([enum])[(enum.name, member)]
+
+
+def enum_types(exprs) -> list[EnumType]:
+    """Every enum type the expressions use (variables, literals, set elements), in order."""
+    found: dict[str, EnumType] = {}
+
+    def go(e):
+        t = getattr(e, "type", None)
+        if isinstance(t, EnumType):
+            found.setdefault(t.name, t)
+        for f in fields(e):
+            v = getattr(e, f.name)
+            for x in v if isinstance(v, tuple) else (v,):
+                if isinstance(x, Expr):
+                    go(x)
+
+    for e in exprs:
+        go(e)
+    return list(found.values())
 
 
 _C_BIN = {"+": "+", "-": "-", "*": "*", "div": "/", "mod": "%", "<": "<", "<=": "<=", ">": ">", ">=": ">=",
@@ -246,12 +263,23 @@ class CExpr:
     (already normalised: booleans 0/1, enums as member index)."""
 
     prefix: str
-    var: object = lambda name: f"v->{name}"
+    var: object = lambda name: f"v->{c_ident(name)}"
     tables: dict = field(default_factory=dict)
     decls: list = field(default_factory=list)  # static helper definitions (C source)
     enums: dict = field(default_factory=dict)  # EnumType name -> EnumType (for the header macros)
     _helpers: dict = field(default_factory=dict)
     uses_minmax: bool = False
+    macros: dict = field(default_factory=dict)  # (enum name, member) -> macro, see plan()
+
+    def plan(self, exprs, types=()) -> None:
+        """Name the enum macros of every enum the expressions (and `types`) use, so that
+        no two members of one header share a macro (c_names.enum_macros)."""
+        enums = {t.name: t for t in enum_types(exprs)}
+        enums.update((t.name, t) for t in types if isinstance(t, EnumType))
+        self.macros = enum_macros(enums.values())
+
+    def macro(self, enum: EnumType, member: str) -> str:
+        return self.macros.get((enum.name, member)) or enum_macro(enum, member)
 
     def _helper(self, key, make) -> str:
         if key not in self._helpers:
@@ -268,7 +296,7 @@ class CExpr:
         if isinstance(e, Lit):
             if isinstance(e.type, EnumType):
                 self.enums[e.type.name] = e.type
-                return enum_macro(e.type, e.value)
+                return self.macro(e.type, e.value)
             if isinstance(e.type, BoolType):
                 return "1" if e.value else "0"
             return str(int(e.value)) if int(e.value) >= 0 else f"({int(e.value)})"

@@ -17,15 +17,25 @@ members as strings). Verdicts are 'safe', 'unsafe', 'unknown'.
 """
 from __future__ import annotations
 
+import re
+
 from ..dsl.model import MonitorDecl
-from ..errors import BtmError
+from ..errors import BtmError, InternalError
 from .predicates import PyExpr, variables_read
 from .tables import Tables, rows_text, tables
 
 
+_SNAKE = re.compile(r"^[a-z][a-z0-9]*(?:_[a-z][a-z0-9]*)*$")
+
+
 def class_name(monitor_name: str) -> str:
-    parts = [p for p in monitor_name.replace("-", "_").split("_") if p]
-    return "".join(p[:1].upper() + p[1:] for p in parts) + "Monitor"
+    """The monitor's class name, one-to-one: lower-case snake case becomes CamelCase
+    (`no_reversal` -> `NoReversalMonitor`); any other name, whose CamelCase form could
+    clash (`aB`, `a_b`) or read oddly (`__init__`), is kept as `Monitor_<name>`."""
+    if not _SNAKE.match(monitor_name):
+        return "Monitor_" + "".join(ch if ch.isascii() and (ch.isalnum() or ch == "_") else "_"
+                                    for ch in monitor_name)
+    return "".join(p[:1].upper() + p[1:] for p in monitor_name.split("_")) + "Monitor"
 
 
 def monitor_variables(decl: MonitorDecl, monitor, model=None) -> list[str]:
@@ -200,6 +210,18 @@ def _describe(e) -> str:
 
     s = go(e)
     return s if len(s) < 200 else s[:197] + "..."
+
+
+def check_python_monitor(source: str, cls: str) -> None:
+    """Compile the generated module, build the class and read its verdict; a failure is
+    an :class:`InternalError` (generated code that does not run is a bug in btm-verify)."""
+    ns: dict = {}
+    try:
+        exec(compile(source, f"<generated {cls}>", "exec"), ns)
+        ns[cls]().verdict
+    except Exception as exc:  # any failure of generated code is ours
+        raise InternalError(f"the generated Python monitor {cls} does not load: "
+                            f"{type(exc).__name__}: {exc}") from None
 
 
 def load_python_monitor(decl: MonitorDecl, monitor, model=None):
