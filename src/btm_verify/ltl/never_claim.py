@@ -142,8 +142,33 @@ def parse_never_claim(text: str, atoms=None, file: str = "<never claim>") -> Buc
     `atoms`: the atom tuple of the result (default: the names in the guards,
     p0, p1, ... in numeric order). Malformed input raises BtmError with the line.
     """
+    states = _Tree().transform(_parse(text, file))
+    if not states:
+        raise BtmError("never claim has no states", Location(file, 1, 1))
+    names, alias, accepting = _state_names(states, file)
+    edges, extra = _claim_edges(states, names, alias, accepting, file)
+    for n in extra:
+        names.append(n)
+        accepting.add(n)
+        edges[n] = [(TRUE_GUARD, n)]
+    atoms = _claim_atoms(edges, atoms, file)
+    out_edges = []
+    for n in names:
+        by_dst: dict = {}
+        for cubes, d in edges[n]:
+            by_dst.setdefault(d, []).extend(cubes)
+        for d, cubes in by_dst.items():
+            g = simplify(cubes)
+            if g != FALSE_GUARD:
+                out_edges.append((n, g, d))
+    return Buchi(atoms=tuple(atoms), states=names, initial=names[0],
+                 accepting=frozenset(accepting), edges=out_edges)
+
+
+def _parse(text: str, file: str):
+    """The lark tree of a never claim; a syntax error is a located BtmError."""
     try:
-        tree = _PARSER.parse(text)
+        return _PARSER.parse(text)
     except lark_exc.UnexpectedInput as exc:
         line = getattr(exc, "line", 1) or 1
         col = getattr(exc, "column", 1) or 1
@@ -155,9 +180,10 @@ def parse_never_claim(text: str, atoms=None, file: str = "<never claim>") -> Buc
             what = f"unexpected character {text[exc.pos_in_stream]!r}"
         raise BtmError(f"malformed never claim: {what} on line {line}", Location(file, line, col),
                        "expected LTL2BA or Spin never-claim syntax") from None
-    states = _Tree().transform(tree)
-    if not states:
-        raise BtmError("never claim has no states", Location(file, 1, 1))
+
+
+def _state_names(states, file: str):
+    """(state names: each state's first label; label -> state name; accepting states)."""
     names = []
     alias = {}
     for labels, _ in states:
@@ -170,11 +196,19 @@ def parse_never_claim(text: str, atoms=None, file: str = "<never claim>") -> Buc
             alias[str(lab)] = first
     accepting = {str(labels[0]) for labels, _ in states
                  if any(str(l).startswith("accept") for l in labels)}
+    return names, alias, accepting
+
+
+def _claim_edges(states, names, alias, accepting: set, file: str):
+    """(state -> [(cubes, target)], synthetic accepting states to add).
+
+    An `assert`-style option, or an `if` falling off the last state, needs a
+    universal accepting state: an existing trailing `skip` accept state, else
+    a fresh `accept_all`. A last `skip` state is added to `accepting`."""
     edges: dict = {n: [] for n in names}
-    extra = []  # synthetic universal state, created on demand
+    extra = []
 
     def universal():
-        # an existing trailing `skip` state named accept_all, else a fresh one
         for (labels, body), n in zip(states, names):
             if body[0] == "skip" and n == names[-1] and n.startswith("accept"):
                 return n
@@ -203,39 +237,28 @@ def parse_never_claim(text: str, atoms=None, file: str = "<never claim>") -> Buc
                 edges[name].append((cubes, alias[t]))
             elif opt == "accept":
                 edges[name].append((cubes, universal()))
-            else:  # no goto: `do` loops, `if` falls through
-                if kind == "do":
-                    edges[name].append((cubes, name))
-                else:
-                    edges[name].append((cubes, nxt or universal()))
-    for n in extra:
-        names.append(n)
-        accepting.add(n)
-        edges[n] = [(TRUE_GUARD, n)]
+            elif kind == "do":  # no goto: `do` loops, `if` falls through
+                edges[name].append((cubes, name))
+            else:
+                edges[name].append((cubes, nxt or universal()))
+    return edges, extra
+
+
+def _claim_atoms(edges: dict, atoms, file: str) -> tuple:
+    """The atoms of the automaton: `atoms` (checked to cover the guards) or the guards' own."""
     found = set()
-    for n in names:
-        for cubes, _ in edges[n]:
+    for out in edges.values():
+        for cubes, _ in out:
             for c in cubes:
                 found |= {a for a, _ in c}
     if atoms is None:
         from .boolean import atom_key
-        atoms = tuple(sorted(found, key=atom_key))
-    else:
-        missing = found - set(atoms)
-        if missing:
-            raise BtmError(f"never claim uses undeclared atom(s) {', '.join(sorted(missing))}",
-                           Location(file, 1, 1))
-    out_edges = []
-    for n in names:
-        by_dst: dict = {}
-        for cubes, d in edges[n]:
-            by_dst.setdefault(d, []).extend(cubes)
-        for d, cubes in by_dst.items():
-            g = simplify(cubes)
-            if g != FALSE_GUARD:
-                out_edges.append((n, g, d))
-    return Buchi(atoms=tuple(atoms), states=names, initial=names[0],
-                 accepting=frozenset(accepting), edges=out_edges)
+        return tuple(sorted(found, key=atom_key))
+    missing = found - set(atoms)
+    if missing:
+        raise BtmError(f"never claim uses undeclared atom(s) {', '.join(sorted(missing))}",
+                       Location(file, 1, 1))
+    return tuple(atoms)
 
 
 def _is_accept_all(b: Buchi, s: str) -> bool:

@@ -205,6 +205,21 @@ def build_dfa(name: str, atoms: Sequence[str], pos: Buchi, neg: Buchi | None,
             return SAFE
         return UNKNOWN
 
+    order, trans = _determinize(A, B, len(alphabet))
+    verdicts = [verdict(st) for st in order]
+    block = _moore(verdicts, trans)
+    rep, num = _bfs_numbering(block, trans)
+    delta = _guards(rep, num, block, trans, alphabet, atoms)
+    verd = [None] * len(num)
+    for b, i in num.items():
+        verd[i] = verdicts[rep[b]]
+    return DfaMonitor(name=name, atoms=atoms, n_states=len(num), initial=0, delta=tuple(delta),
+                      verdicts=tuple(verd))
+
+
+def _determinize(A: _Explicit, B: _Explicit | None, n_letters: int) -> tuple[list, list]:
+    """Subset construction of A and B in lockstep: (states (S_A, S_B) in BFS
+    order from the initial one, transition rows state -> [successor per letter])."""
     start = (A.init(), B.init() if B else frozenset())
     index = {start: 0}
     order = [start]
@@ -214,27 +229,33 @@ def build_dfa(name: str, atoms: Sequence[str], pos: Buchi, neg: Buchi | None,
         st = order[k]
         k += 1
         row = []
-        for i in range(len(alphabet)):
+        for i in range(n_letters):
             nxt = (A.step(st[0], i), B.step(st[1], i) if B else frozenset())
             if nxt not in index:
                 index[nxt] = len(order)
                 order.append(nxt)
             row.append(index[nxt])
         trans.append(row)
-    verdicts = [verdict(st) for st in order]
-    # Moore minimization
-    block = {s: verdicts[s] for s in range(len(order))}
+    return order, trans
+
+
+def _moore(verdicts: list, trans: list) -> dict:
+    """Moore partition refinement from the partition by verdict: state -> block."""
+    states = range(len(verdicts))
+    block = {s: verdicts[s] for s in states}
     while True:
-        sig = {s: (block[s], tuple(block[t] for t in trans[s])) for s in range(len(order))}
+        sig = {s: (block[s], tuple(block[t] for t in trans[s])) for s in states}
         ids: dict = {}
-        new = {s: ids.setdefault(sig[s], len(ids)) for s in range(len(order))}
+        new = {s: ids.setdefault(sig[s], len(ids)) for s in states}
         if len(ids) == len(set(block.values())):
-            block = new
-            break
+            return new
         block = new
-    # renumber blocks in BFS order from the initial block
-    rep = {}
-    for s in range(len(order)):
+
+
+def _bfs_numbering(block: dict, trans: list) -> tuple[dict, dict]:
+    """(block -> representative state, block -> number in BFS order from the initial block)."""
+    rep: dict = {}
+    for s in range(len(trans)):
         rep.setdefault(block[s], s)
     num = {block[0]: 0}
     queue = [block[0]]
@@ -244,14 +265,18 @@ def build_dfa(name: str, atoms: Sequence[str], pos: Buchi, neg: Buchi | None,
             if block[t] not in num:
                 num[block[t]] = len(num)
                 queue.append(block[t])
-    n = len(num)
+    return rep, num
+
+
+def _guards(rep, num, block, trans, alphabet, atoms) -> list:
+    """Each minimized state's transitions as compact DNF guards that partition
+    all valuations (letters outside `alphabet` are don't-cares)."""
     full = all_letters(atoms) if len(alphabet) < 2 ** len(atoms) else alphabet
     dc = set(full) - set(alphabet)
     delta = []
     for b in sorted(num, key=num.__getitem__):
-        s = rep[b]
         targets: dict = {}
-        for i, t in enumerate(trans[s]):
+        for i, t in enumerate(trans[rep[b]]):
             targets.setdefault(num[block[t]], set()).add(alphabet[i])
         # the target with the most letters goes last and absorbs the leftover don't-cares
         dsts = sorted(targets, key=lambda d: (len(targets[d]), -d))
@@ -265,11 +290,7 @@ def build_dfa(name: str, atoms: Sequence[str], pos: Buchi, neg: Buchi | None,
                 free -= {l for l in free if guard_letter(g, l)}
             out.append((num[b], g, d))
         delta.extend(sorted(out, key=lambda e: e[2]))
-    verd = [None] * n
-    for b, i in num.items():
-        verd[i] = verdicts[rep[b]]
-    return DfaMonitor(name=name, atoms=atoms, n_states=n, initial=0, delta=tuple(delta),
-                      verdicts=tuple(verd))
+    return delta
 
 
 # --------------------------------------------------------------------------- entry point
