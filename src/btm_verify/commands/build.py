@@ -44,6 +44,7 @@ def run(args) -> int:
     outputs = Outputs.for_model(model, force=args.force)
     pkg = args.package or package_name(model)
     out = outputs.directory(args.output, "-o")
+    outputs.directory(out / pkg, f"-o ({pkg}/)")
     for name in PACKAGE_FILES:  # claim (and check) every file build_package writes
         outputs.file(out / pkg / name, f"-o ({pkg}/{name})")
     monitors = build_monitors(model, monitor_options(args), used_monitors(model))
