@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import random
 import sys
 from collections import deque
@@ -441,10 +442,23 @@ def obstacle_boxes(grid: Grid) -> list:
     return cover(mask, (0, 1))
 
 
+SPEC_FILE = ROOT / "specs" / "drone.spec"
+SPECS_FROM_MODELS = "../specs/drone.spec"  # SPEC_FILE as seen from models/
+
+
+def specs_import(out_dir: Path) -> str:
+    """How a model written to `out_dir` names SPEC_FILE: relative inside the
+    repository, absolute elsewhere (e.g. a temporary folder)."""
+    out = Path(out_dir).resolve()
+    return os.path.relpath(SPEC_FILE, out) if out.is_relative_to(ROOT) else str(SPEC_FILE)
+
+
 def render_model(grid: Grid, name: str | None = None, policy: np.ndarray | None = None,
-                 encoding: str = "detour") -> str:
+                 encoding: str = "detour", specs: str | None = SPECS_FROM_MODELS) -> str:
     """The .bt text for `grid`. encoding: 'detour' (toward + detour sets) or
-    'full' (a set per move, no default but stay)."""
+    'full' (a set per move, no default but stay). `specs`: the path the model
+    imports specs/drone.spec by (relative to the model's folder); None writes
+    the three specs into the model itself."""
     name = name or grid.name
     policy = shortest_path_policy(grid) if policy is None else policy
     sets = policy_sets(grid, policy) if encoding == "detour" else full_policy_sets(grid, policy)
@@ -521,10 +535,14 @@ def render_model(grid: Grid, name: str | None = None, policy: np.ndarray | None 
     w("  choose; guard; fly")
     w("}")
     w("")
-    w("spec safety   = invariant not ((x, y) in OBSTACLES)")
-    w("spec liveness = ltl G F (success(at_goal) or (goal_x, goal_y) in OBSTACLES)")
-    w("# the same property in CTL (A G F p = AG AF p for a condition p); NuSMV checks it about 10x faster")
-    w("spec liveness_ctl = ctl AG AF (success(at_goal) or (goal_x, goal_y) in OBSTACLES)")
+    if specs is not None:
+        w("# the drone specs safety, liveness (LTL) and liveness_ctl, shared by every drone model")
+        w(f'import specs "{specs}"')
+    else:
+        w("spec safety   = invariant not ((x, y) in OBSTACLES)")
+        w("spec liveness = ltl G F (success(at_goal) or (goal_x, goal_y) in OBSTACLES)")
+        w("# the same property in CTL (A G F p = AG AF p for a condition p); NuSMV checks it about 10x faster")
+        w("spec liveness_ctl = ctl AG AF (success(at_goal) or (goal_x, goal_y) in OBSTACLES)")
     w("")
     w(f"view grid {{ width = {n} height = {n} x = x y = y goal_x = goal_x goal_y = goal_y obstacles = OBSTACLES }}")
     return "\n".join(out) + "\n"
@@ -647,7 +665,7 @@ def paper_grids(only: list[int] | None = None, folder: Path = GRID_DIR) -> list[
 def write_model(grid: Grid, out_dir: Path, name: str | None = None, encoding: str = "detour") -> Path:
     name = name or grid.name
     path = out_dir / f"{name}.bt"
-    path.write_text(render_model(grid, name, encoding=encoding))
+    path.write_text(render_model(grid, name, encoding=encoding, specs=specs_import(out_dir)))
     return path
 
 

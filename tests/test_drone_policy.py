@@ -220,7 +220,7 @@ def test_interpreter_agrees_with_the_reference():
 
     g = gen.sparse_grid(8, squares=3, max_size=1, seed=4)
     policy = gen.shortest_path_policy(g)
-    model = loads(gen.render_model(g))
+    model = loads(gen.render_model(g), base_dir=ROOT / "models")  # it imports ../specs/drone.spec
     monitors = {n: build_monitor(d) for n, d in model.monitors.items()}
     it = Interpreter(model, monitors)
     domains = it.choice_domains()

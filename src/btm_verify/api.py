@@ -27,9 +27,10 @@ __all__ = ["load", "lower", "check", "simulate", "select_specs", "CheckResult", 
            "Lowered", "SimResult"]
 
 
-def load(path, without_monitors: Iterable[str] = ()):
-    """Parse and check the .bt file at `path`; drop the named monitors' statements."""
-    return load_model(path, without_monitors)
+def load(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = ()):
+    """Parse and check the .bt file at `path` with the specs of `spec_files`
+    added; drop the named monitors' statements."""
+    return load_model(path, without_monitors, spec_files)
 
 
 def _model(model, without_monitors=()):

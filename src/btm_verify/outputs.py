@@ -40,10 +40,12 @@ _HEAD_BYTES = 4096
 
 
 def model_inputs(model) -> list[str]:
-    """Every file a loaded model was read from: the .bt file, CSV tables, never claims."""
+    """Every file a loaded model was read from: the .bt file, CSV tables, never claims, spec files."""
     files = [model.file]
     files += [t.source for t in model.tables.values() if getattr(t, "source", None)]
     files += [m.never_file for m in model.monitors.values() if getattr(m, "never_file", None)]
+    files += list(dict.fromkeys(s.loc.file for s in model.specs.values()  # spec files (dsl/spec_files.py)
+                                if getattr(s, "loc", None) and s.loc.file != model.file))
     return [f for f in files if f]
 
 

@@ -22,11 +22,12 @@ class MonitorOptions:
     translator_path: str | None = None
 
 
-def load_model(path, without_monitors: Iterable[str] = ()):
-    """The checked model of the .bt file at `path` without the named monitors."""
+def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = ()):
+    """The checked model of the .bt file at `path` (plus the specs of
+    `spec_files`, dsl/spec_files.py) without the named monitors."""
     from .dsl import load
 
-    model = load(str(path))
+    model = load(str(path), spec_files=list(spec_files))
     without = list(without_monitors)
     return model.without_monitors(without) if without else model
 

@@ -25,6 +25,8 @@ from ._shared import Elapsed, add_force_argument, add_model_arguments, model_kwa
 def add_arguments(p):
     add_model_arguments(p)
     p.add_argument("--spec", action="append", default=[], metavar="NAME", help="a spec to check (repeatable)")
+    p.add_argument("--specs", action="append", default=[], metavar="FILE",
+                   help="add the specs of a spec file, e.g. specs/drone.spec (repeatable)")
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3"], default="auto")
@@ -49,7 +51,8 @@ def run(args) -> int:
     started = time.monotonic()
     with err.status(Elapsed("building the model")):
         # G F p as AG AF p needs a CTL-capable method; BMC and IC3 keep the LTL form
-        lowered = api.lower(args.file, gf_as_ctl=args.method in ("auto", "bdd"), **model_kwargs(args))
+        model = api.load(args.file, spec_files=args.specs) if args.specs else args.file
+        lowered = api.lower(model, gf_as_ctl=args.method in ("auto", "bdd"), **model_kwargs(args))
         first = api.select_specs(lowered.model, args.spec)[0].name
     outputs = Outputs.for_model(lowered.model, force=args.force)
     smv_out = outputs.file(args.emit_smv, "--emit-smv") if args.emit_smv else None

@@ -17,23 +17,25 @@ from .model import Model
 __all__ = ["load", "loads", "Model"]
 
 
-def loads(text: str, file: str = "<string>", base_dir: str | Path | None = None) -> Model:
-    """Parse and check model text. Relative table/never-claim files are looked
-    up in `base_dir` (default: the folder of `file`, or the current folder)."""
+def loads(text: str, file: str = "<string>", base_dir: str | Path | None = None, spec_files=()) -> Model:
+    """Parse and check model text. Relative table/never-claim/imported spec files
+    are looked up in `base_dir` (default: the folder of `file`, or the current
+    folder); the specs of `spec_files` are added (dsl/spec_files.py)."""
     from .check import check
     from .parser import parse
+    from .spec_files import with_spec_files
 
     if base_dir is None:
         base_dir = Path(file).parent if file and not file.startswith("<") else Path.cwd()
     try:
-        return check(parse(text, file), file, Path(base_dir))
+        return check(with_spec_files(parse(text, file), Path(base_dir), spec_files), file, Path(base_dir))
     except RecursionError:
         raise BtmError("the model is nested too deeply", Location(file, 1, 1),
                        "split deep expressions or trees into defines or subtrees") from None
 
 
-def load(path: str | Path) -> Model:
-    """Read, parse and check a .bt file."""
+def load(path: str | Path, spec_files=()) -> Model:
+    """Read, parse and check a .bt file (plus the specs of `spec_files`)."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -46,4 +48,4 @@ def load(path: str | Path) -> Model:
                        Location(str(p), 1, 1)) from None
     except OSError as exc:
         raise BtmError(f"cannot read {p}: {exc.strerror}", None) from None
-    return loads(text, str(p), p.parent)
+    return loads(text, str(p), p.parent, spec_files)

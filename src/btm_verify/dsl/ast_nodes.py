@@ -249,6 +249,16 @@ class SpecDecl(A):
 
 
 @dataclass
+class ImportDecl(A):
+    """`import specs "file"`: replaced by the file's specs before checking (spec_files.py)."""
+
+    what: str
+    file: str
+    file_loc: Location
+    loc: Location
+
+
+@dataclass
 class ViewDecl(A):
     name: str
     items: list  # list of (key, value AST, loc)

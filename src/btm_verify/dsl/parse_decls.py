@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from lark import Token, v_args
 
-from .ast_nodes import (ActionDecl, BoolT, CheckDecl, ConstDecl, DefineDecl, EnumDecl, ModelHeader,
-                        MonitorLtl, MonitorNever, NamedT, Num, PrereqDecl, RangeT, SpecDecl,
+from .ast_nodes import (ActionDecl, BoolT, CheckDecl, ConstDecl, DefineDecl, EnumDecl, ImportDecl,
+                        ModelHeader, MonitorLtl, MonitorNever, NamedT, Num, PrereqDecl, RangeT, SpecDecl,
                         TableDecl, UpdateDecl, VarDecl, ViewDecl)
 from .grammar import op_word as _op
 
@@ -140,6 +140,10 @@ class DeclRules:
     @v_args(meta=True)
     def spec_decl(self, meta, ch):
         return SpecDecl(str(ch[0]), _op(ch[1]), ch[2], self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def import_decl(self, meta, ch):
+        return ImportDecl(str(ch[0]), str(ch[1])[1:-1], self._loc(ch[1]), self._loc(meta))
 
     @v_args(meta=True)
     def view_decl(self, meta, ch):
