@@ -702,6 +702,12 @@ class _OracleGen:
         return tuple(self.node(depth + 1) for _ in range(self.r.randint(lo, hi)))
 
 
+def oracle_leaf(nid: str, script, ticks: int) -> m.Action:
+    """An action returning ``script[t]`` in tick t (the last entry from then on)."""
+    g = _OracleGen(random.Random(0), ticks, "", {}, 0)
+    return m.Action(nid, nid, (m.Return(f"{nid}#0", g.by_tick(tuple(script))),))
+
+
 def oracle_node(kind, nid, g: _OracleGen, depth):
     """One node of `kind` (an ORACLE_KINDS key) with random children/parameters."""
     r = g.r

@@ -16,19 +16,26 @@ script are run three ways, and every node's status in every tick must agree:
    deterministic, so "holds" means the lowering's run is py_trees' run.
    A deliberately wrong expectation in every batch must be violated, so the
    NuSMV check can fail.
+
+Issue 10's four examples are named tests here too, on py_trees, the
+interpreter, the generated py_trees package and NuSMV.
 """
 from __future__ import annotations
+
+import importlib
+import sys
 
 import py_trees
 import pytest
 from py_trees.common import Status
 from randmodels import (ORACLE_KINDS, ORACLE_PYTREES_KINDS, STATUSES, OracleCase, binop, lit, oracle_case,
-                        oracle_model)
+                        oracle_leaf, oracle_model)
 
 from btm_verify.dsl import model as m
 from btm_verify.engines import Property
 from btm_verify.interp import Interpreter
 from btm_verify.ir.lower import lower
+from btm_verify.runtime.pytrees_build import build_package
 from btm_verify.smv.emit import render
 
 TO_PY = {"success": Status.SUCCESS, "failure": Status.FAILURE, "running": Status.RUNNING}
@@ -293,3 +300,73 @@ def test_scripts_reach_every_status_and_kind_mix():
                         stopped_running += 1
     assert stopped_running > 50
 
+
+
+# --------------------------------------------------------------------------- issue 10's examples, everywhere
+
+def _issue_case(seed, root, scripts):
+    return OracleCase(seed, TICKS, oracle_model(root, TICKS, f"issue{seed}"), scripts)
+
+
+def issue_cases():
+    """Issue 10's examples: (name, case, {(tick, node): status py_trees gives})."""
+    def leaf(nid, *script):
+        return oracle_leaf(nid, script, TICKS), {nid: tuple(script) + (script[-1],) * (TICKS - len(script))}
+
+    out = []
+    s, ss = leaf("i1_s", "success")
+    f, fs = leaf("i1_f", "failure")
+    out.append(("success_on_one_S_F_is_failure",
+                _issue_case(1001, m.Parallel("i1_p", "i1_p", (s, f), "success_on_one"), {**ss, **fs}),
+                {(0, "i1_p"): "failure"}))
+    f, fs = leaf("i2_f", "failure")
+    r, rs = leaf("i2_r", "running")
+    out.append(("success_on_one_F_R_is_failure",
+                _issue_case(1002, m.Parallel("i2_p", "i2_p", (f, r), "success_on_one"), {**fs, **rs}),
+                {(0, "i2_p"): "failure"}))
+    a1, s1 = leaf("i3_a1", "success")
+    a2, s2 = leaf("i3_a2", "running")
+    a3, s3 = leaf("i3_a3", "failure")
+    seq_ = m.Sequence("i3_seq", "i3_seq", (a1, a2), True)
+    out.append(("stopped_memory_sequence_reruns_a1",
+                _issue_case(1003, m.Parallel("i3_p", "i3_p", (seq_, a3), "success_on_all"), {**s1, **s2, **s3}),
+                {(0, "i3_p"): "failure", (1, "i3_a1"): "success", (1, "i3_a2"): "running"}))
+    a1, s1 = leaf("i4_a1", "failure")
+    a2, s2 = leaf("i4_a2", "success")
+    rep = m.Repeat("i4_rep", "i4_rep", a2, 2)
+    out.append(("stopped_repeat_back_at_zero",
+                _issue_case(1004, m.Parallel("i4_p", "i4_p", (a1, rep), "success_on_all"), {**s1, **s2}),
+                {(0, "i4_rep"): "running", (1, "i4_rep"): "running", (2, "i4_rep"): "running"}))
+    return out
+
+
+ISSUE = issue_cases()
+
+
+@pytest.mark.parametrize("name,case,facts", ISSUE, ids=[x[0] for x in ISSUE])
+def test_issue10_examples_pytrees_interpreter_and_build(name, case, facts, tmp_path):
+    want = run_pytrees(case)
+    assert {k: want[k[0]][k[1]] for k in facts} == facts, "py_trees itself"
+    assert _diff(case, run_interpreter(case), want) is None
+    pkg_name = f"issue10_{case.seed}"
+    build_package(case.model, {}, tmp_path, package=pkg_name)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        pkg = importlib.import_module(pkg_name)
+    finally:
+        sys.path.remove(str(tmp_path))
+    tree = pkg.Tree(pkg.ScriptedEnvironment([{}] * case.ticks))
+    got = [tree.tick().statuses for _ in range(case.ticks)]
+    assert _diff(case, got, want) is None, "the generated py_trees package"
+
+
+@pytest.mark.engine
+def test_issue10_examples_on_nusmv(nusmv, tmp_path):
+    cases_ = [c for _, c, _ in ISSUE]
+    expected = [run_pytrees(c) for c in cases_]
+    ts = lower(batch_model(cases_, expected), {})
+    smv = tmp_path / "issue10.smv"
+    smv.write_text(render(ts))
+    by_name = {r.name: r for r in nusmv.check(smv, [Property(p.name, p.kind) for p in ts.specs])}
+    verdicts = {p.spec: by_name[p.name].verdict for p in ts.specs}
+    assert verdicts == {**{f"tree{c.seed}": "holds" for c in cases_}, "control": "violated"}
