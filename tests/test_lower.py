@@ -233,3 +233,46 @@ def test_defines_are_topologically_ordered():
     for d in ts.defines:
         assert not (T.refs(d.expr) & names) - seen, d.name
         seen.add(d.name)
+
+
+# --------------------------------------------------------------- big domains stay intervals (issue 11 item 2)
+
+_BIG_DOMAIN_SCRIPT = r"""
+import resource, sys
+resource.setrlimit(resource.RLIMIT_AS, (1_500_000_000, 1_500_000_000))
+sys.path.insert(0, sys.argv[1])
+from btm_verify.dsl import model as M
+from btm_verify.ir.lower import lower
+from btm_verify.smv.emit import render
+from test_smv_support import BOOL, I, b, inv, lit, make_model, ret, var, variable
+HUGE = I(0, 10**38)
+x = var("x", HUGE)
+step = M.Action("a", "a", (
+    M.If("a#0", b("<", x, lit(10**37)), (M.Assign("a#1", "x", M.Binary("+", x, lit(1), I(1, 10**38))),), ()),
+    M.Assign("a#2", "f", M.InSet((x,), frozenset({(5,), (7,), (10**20,)}))),
+    ret("a#3", "success")))
+m = make_model(step, [variable("x", HUGE, 0), variable("f", BOOL, False)],
+               specs=[inv("small", b("<=", x, lit(10**30)))])
+text = render(lower(m, {}))
+assert "x : 0..100000000000000000000000000000000000000;" in text, text
+print("ok")
+"""
+
+
+def test_huge_domains_are_never_expanded(tmp_path):
+    """A domain of 10^38 values is lowered and printed as an interval under a
+    1.5 GB address-space cap (expanding it would need far more)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    p = subprocess.run([sys.executable, "-c", _BIG_DOMAIN_SCRIPT, str(Path(__file__).parent)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.strip() == "ok", p.stdout + p.stderr
+
+
+def test_int_type_of_checks_contiguity_without_a_range():
+    assert T.int_type_of([3, 1, 2]) == T.IntT(1, 3)
+    t = T.int_type_of([0, 10**30])
+    assert t.sparse == (0, 10**30) and T.domain_size(t) == 2
+    assert T.domain_size(T.IntT(0, 10**38)) == 10**38 + 1 and 10**37 in T.domain(T.IntT(0, 10**38))

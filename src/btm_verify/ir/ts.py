@@ -42,20 +42,29 @@ class BoolT:
     def values(self):
         return (False, True)
 
+    def size(self) -> int:
+        return 2
+
     def __str__(self):
         return "boolean"
 
 
 @dataclass(frozen=True)
 class IntT:
-    """Integers lo..hi; `sparse`, when set, is the exact (sorted) value set."""
+    """Integers lo..hi; `sparse`, when set, is the exact (sorted) value set.
+
+    The interval stays an interval: `values()` is a lazy `range` (length,
+    indexing and membership in constant time), never a materialised list."""
 
     lo: int
     hi: int
     sparse: tuple | None = None
 
     def values(self):
-        return self.sparse if self.sparse is not None else tuple(range(self.lo, self.hi + 1))
+        return self.sparse if self.sparse is not None else range(self.lo, self.hi + 1)
+
+    def size(self) -> int:
+        return len(self.sparse) if self.sparse is not None else self.hi - self.lo + 1
 
     def __str__(self):
         return f"{self.lo}..{self.hi}" if self.sparse is None else "{" + ", ".join(map(str, self.sparse)) + "}"
@@ -71,6 +80,9 @@ class EnumT:
     def values(self):
         return self.members
 
+    def size(self) -> int:
+        return len(self.members)
+
     def __str__(self):
         return self.name
 
@@ -82,8 +94,9 @@ VERDICT_T = EnumT("Verdict", tuple(v.value for v in Verdict))
 
 
 def int_type_of(values: Iterable[int]) -> IntT:
+    """The IntT of an explicit value set (an interval when the values are contiguous)."""
     vs = tuple(sorted(set(values)))
-    if vs == tuple(range(vs[0], vs[-1] + 1)):
+    if vs[-1] - vs[0] + 1 == len(vs):  # sorted, distinct: contiguous iff the span is the count
         return IntT(vs[0], vs[-1])
     return IntT(vs[0], vs[-1], vs)
 
@@ -367,8 +380,14 @@ def join(a: Type, b: Type) -> Type:
     return a
 
 
-def domain(t: Type) -> tuple:
-    return tuple(t.values())
+def domain(t: Type):
+    """The values of t as a sequence (lazy `range` for an integer interval: never expanded)."""
+    return t.values()
+
+
+def domain_size(t: Type) -> int:
+    """How many values t has (computed, not counted; `len` of a huge range overflows)."""
+    return t.size()
 
 
 # --------------------------------------------------------------------------- declarations

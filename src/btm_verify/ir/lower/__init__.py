@@ -30,7 +30,7 @@ from ...dsl import model as M
 from ...errors import InternalError
 from .. import analysis
 from ..provenance import Provenance
-from ..ts import TRUE, AuxVar, Const, Ref, TransitionSystem, VarInfo, domain, refs, size
+from ..ts import TRUE, AuxVar, Const, Ref, TransitionSystem, VarInfo, domain, domain_size, refs, size
 from .expressions import Expressions
 from .monitors import Monitors
 from .nodes import Nodes
@@ -84,9 +84,9 @@ class _Lowerer(Symbols, Expressions, Nodes, Statements, Monitors, Specs):
                 init = (self.sval(v.init),)
             elif v.init_choices:
                 init = tuple(self.sval(x) for x in v.init_choices)
-            if len(domain(typ)) == 1:
+            if domain_size(typ) == 1:
                 init = (domain(typ)[0],)
-            if (v.name not in written and init is not None and len(init) == 1) or len(domain(typ)) == 1:
+            if (v.name not in written and init is not None and len(init) == 1) or domain_size(typ) == 1:
                 name = self.define(v.name, Const(init[0]), typ, Provenance("var", var=v.name),
                                    comment="never written: constant")
                 env[v.name] = Const(init[0])
@@ -162,7 +162,7 @@ class _Lowerer(Symbols, Expressions, Nodes, Statements, Monitors, Specs):
             count(p.expr)
         keep = []
         for d in self.ts.defines:
-            if uses.get(d.name, 0) >= 2 and size(d.expr) >= limit and len(domain(d.type)) > 1 \
+            if uses.get(d.name, 0) >= 2 and size(d.expr) >= limit and domain_size(d.type) > 1 \
                     and not reads_instance(d.expr):
                 self.ts.aux_vars.append(AuxVar(d.name, d.type, d.expr, d.comment or "shared: VAR + INVAR"))
                 self.ts.notes.append(f"{d.name} is a VAR pinned by an INVAR (size {size(d.expr)}, {uses[d.name]} uses)")

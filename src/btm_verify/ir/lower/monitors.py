@@ -20,7 +20,7 @@ from ..names import Namer, sanitize
 from ..provenance import Provenance
 from ..ts import (
     BOOL, FALSE, TRUE, VERDICT_T, Case, Const, Define, Instance, IntT, Member, ModuleDef, MonitorInfo, Ref,
-    StateVar, and_, domain, eq, ite, not_, or_, size,
+    StateVar, and_, domain_size, eq, ite, not_, or_, size,
 )
 from .nodes import case
 
@@ -68,7 +68,7 @@ class Monitors:
         self.ts.modules.append(sm.module)
         self.step_modules[name] = sm
         info = MonitorInfo(name, mon.encoding, None, None, [], sm.state_meaning)
-        if name in self.mon_commit and sm.state_params and all(len(domain(t)) > 1 for t in sm.state_types):
+        if name in self.mon_commit and sm.state_params and all(domain_size(t) > 1 for t in sm.state_types):
             self._state_module(name, sm, local, info)
         else:
             self.mon_env[name] = list(sm.init_vals)

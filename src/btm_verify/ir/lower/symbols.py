@@ -13,7 +13,7 @@ from ...errors import BtmError
 from ...semantics import PENDING, TICK_STATUSES, Verdict
 from ..names import Namer, symbol_for
 from ..provenance import Provenance
-from ..ts import BOOL, AuxVar, Const, Define, EnumT, IntT, Ref, StateVar, TransitionSystem, domain, infer
+from ..ts import BOOL, AuxVar, Const, Define, EnumT, IntT, Ref, StateVar, TransitionSystem, domain, domain_size, infer
 from .options import LowerOptions
 
 
@@ -103,9 +103,8 @@ class Symbols:
         return name
 
     def state_var(self, raw, typ, init, prov: Provenance, comment="") -> StateVar:
-        vals = domain(typ)
-        if len(vals) == 1:  # NuSMV turns single-value variables into constants: so do we
-            name = self.define(raw, Const(vals[0]), typ, prov, comment=comment + " (single value)")
+        if domain_size(typ) == 1:  # NuSMV turns single-value variables into constants: so do we
+            name = self.define(raw, Const(domain(typ)[0]), typ, prov, comment=comment + " (single value)")
             return StateVar(name, typ, init, None, comment)
         name = self.namer.fresh(raw)
         sv = StateVar(name, typ, init, None, comment)
