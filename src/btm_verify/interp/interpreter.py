@@ -356,81 +356,43 @@ class Interpreter:
     def _status(self, node: m.Node, t: _Tick, mem: dict) -> str:
         if isinstance(node, m.Check):
             return SUCCESS if self._fn(node.cond)(t.values, None) else FAILURE
-
         if isinstance(node, m.Action):
             t.status = None
             self._body(node.body, node.id, t)
             s = t.status or SUCCESS
             t.status = None
             return s
-
         if isinstance(node, (m.Sequence, m.Selector)):
-            stop_on = FAILURE if isinstance(node, m.Sequence) else SUCCESS
-            done = SUCCESS if isinstance(node, m.Sequence) else FAILURE
-            start = mem[node.id] if node.memory else 0
-            for i in range(start, len(node.children)):
-                s = self._node(node.children[i], t, mem)
-                if s == RUNNING:
-                    if node.memory:
-                        t.new_mem[node.id] = i
-                    return RUNNING
-                if s == stop_on:
-                    return s
-            return done
-
+            return self._seq_sel(node, t, mem)
         if isinstance(node, m.Parallel):
-            n = len(node.children)
-            already = mem[node.id] if node.memory else (False,) * n
-            sts = []
-            for i, c in enumerate(node.children):
-                sts.append(SUCCESS if already[i] else self._node(c, t, mem))
-            res = parallel_status(node, sts)
-            if res == RUNNING and node.memory:
-                t.new_mem[node.id] = tuple(a or s == SUCCESS for a, s in zip(already, sts))
-            return res
+            return self._parallel(node, t, mem)
+        if isinstance(node, m.DECORATORS):
+            return self._decorator(node, t, mem)
+        raise InternalError(f"interpreter: unknown node type {type(node).__name__}")
 
-        if isinstance(node, m.Inverter):
-            s = self._node(node.child, t, mem)
-            return {SUCCESS: FAILURE, FAILURE: SUCCESS}.get(s, s)
-
-        if isinstance(node, m.Force):
-            s = self._node(node.child, t, mem)
-            return node.target if s == node.source else s
-
-        if isinstance(node, m.Repeat):
-            s = self._node(node.child, t, mem)
-            if s == SUCCESS:
-                count = mem[node.id] + 1
-                if count >= node.n:
-                    return SUCCESS
-                t.new_mem[node.id] = count
-                return RUNNING
+    def _seq_sel(self, node, t: _Tick, mem: dict) -> str:
+        stop_on = FAILURE if isinstance(node, m.Sequence) else SUCCESS
+        done = SUCCESS if isinstance(node, m.Sequence) else FAILURE
+        start = mem[node.id] if node.memory else 0
+        for i in range(start, len(node.children)):
+            s = self._node(node.children[i], t, mem)
             if s == RUNNING:
-                t.new_mem[node.id] = mem[node.id]
+                if node.memory:
+                    t.new_mem[node.id] = i
                 return RUNNING
-            return FAILURE
-
-        if isinstance(node, m.Retry):
-            s = self._node(node.child, t, mem)
-            if s == FAILURE:
-                count = mem[node.id] + 1
-                if count >= node.n:
-                    return FAILURE
-                t.new_mem[node.id] = count
-                return RUNNING
-            if s == RUNNING:
-                t.new_mem[node.id] = mem[node.id]
-            return s
-
-        if isinstance(node, m.Timeout):
-            s = self._node(node.child, t, mem)
-            if s != RUNNING:
+            if s == stop_on:
                 return s
-            if mem[node.id] >= node.n:
-                return FAILURE  # stops the child (see _drop_stopped)
-            t.new_mem[node.id] = mem[node.id] + 1
-            return RUNNING
+        return done
 
+    def _parallel(self, node: m.Parallel, t: _Tick, mem: dict) -> str:
+        already = mem[node.id] if node.memory else (False,) * len(node.children)
+        sts = [SUCCESS if done else self._node(c, t, mem) for done, c in zip(already, node.children)]
+        res = parallel_status(node, sts)
+        if res == RUNNING and node.memory:
+            t.new_mem[node.id] = tuple(a or s == SUCCESS for a, s in zip(already, sts))
+        return res
+
+    def _decorator(self, node, t: _Tick, mem: dict) -> str:
         if isinstance(node, m.OneShot):
             if mem[node.id] != "pending":
                 return mem[node.id]
@@ -438,8 +400,38 @@ class Interpreter:
             if s in node.latches:
                 t.new_mem[node.id] = s
             return s
+        s = self._node(node.child, t, mem)
+        if isinstance(node, m.Inverter):
+            return {SUCCESS: FAILURE, FAILURE: SUCCESS}.get(s, s)
+        if isinstance(node, m.Force):
+            return node.target if s == node.source else s
+        if isinstance(node, m.Repeat):
+            return self._count(node, s, SUCCESS, t, mem)
+        if isinstance(node, m.Retry):
+            return self._count(node, s, FAILURE, t, mem)
+        if isinstance(node, m.Timeout):
+            if s != RUNNING:
+                return s
+            if mem[node.id] >= node.n:
+                return FAILURE  # stops the running child (see _drop_stopped)
+            t.new_mem[node.id] = mem[node.id] + 1
+            return RUNNING
+        raise InternalError(f"interpreter: unknown decorator {type(node).__name__}")
 
-        raise InternalError(f"interpreter: unknown node type {type(node).__name__}")
+    @staticmethod
+    def _count(node, s: str, counted: str, t: _Tick, mem: dict) -> str:
+        """Repeat (counted = success) and Retry (counted = failure): the n-th
+        counted child status of the run is returned, earlier ones are running;
+        the other two statuses pass through."""
+        if s == counted:
+            count = mem[node.id] + 1
+            if count >= node.n:
+                return counted
+            t.new_mem[node.id] = count
+            return RUNNING
+        if s == RUNNING:
+            t.new_mem[node.id] = mem[node.id]
+        return s
 
     # ------------------------------------------------------------------ statements
 
