@@ -148,8 +148,12 @@ def _run_engine(lowered, engine, properties, spec_of, out, method, bound, timeou
     with tempfile.TemporaryDirectory(prefix="btm-verify-") as tmp:
         smv_path = Path(tmp) / f"{lowered.model.name}.smv"
         smv_path.write_text(lowered.smv)
+        source = smv_path
+        if getattr(engine, "input_format", "smv") == "aiger":  # ABC and the portfolio
+            from .aiger import AigerProblem
+            source = AigerProblem(lowered.ts, smv_path)
         try:
-            return engine.check(smv_path, properties, method=method, bound=bound, timeout=timeout,
+            return engine.check(source, properties, method=method, bound=bound, timeout=timeout,
                                 interactive=interactive, on_progress=progress)
         except EngineError as exc:
             out.fault = exc

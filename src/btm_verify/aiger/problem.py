@@ -22,9 +22,10 @@ from .witness import parse_witness
 
 
 class AigerProblem:
-    def __init__(self, ts: TransitionSystem):
+    def __init__(self, ts: TransitionSystem, smv_path=None):
         t0 = time.monotonic()
         self.ts = ts
+        self.smv_path = smv_path  # the same model as .smv (the portfolio's BDD side reads it)
         self.blaster = Blaster(ts)
         self.specs = {p.name: p for p in ts.specs}
         self._outputs: dict[str, tuple] = {}  # spec -> (bad literal, loop info or None)

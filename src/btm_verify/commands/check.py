@@ -29,7 +29,8 @@ def add_arguments(p):
                    help="add the specs of a spec file, e.g. specs/drone.spec (repeatable)")
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv")
-    p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3"], default="auto")
+    p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove"],
+                   default="auto", help="pdr, int, bmc3, dprove: ABC's (docs/engines-abc.md)")
     p.add_argument("--bound", type=int, metavar="K", help="BMC bound (default 20 with --method bmc)")
     p.add_argument("--timeout", type=timeout_arg, metavar="S", help=timeout_help())
     p.add_argument("--interactive", action="store_true", help="one interactive engine session for all specs")
@@ -59,9 +60,9 @@ def run(args) -> int:
     json_out = outputs.file(args.json, "--json") if args.json else None
     html_out = outputs.file(args.html, "--html") if args.html else None
     junit_out = outputs.file(args.junit, "--junit") if args.junit else None
-    from ..engines import find_engine
+    from ..engines.abc import choose_engine
 
-    engine = find_engine(args.engine, timeout=args.timeout)
+    engine = choose_engine(args.engine, args.method, timeout=args.timeout)
     if smv_out is not None:
         outputs.write_text(smv_out, lowered.smv)
     build_seconds = time.monotonic() - started

@@ -14,11 +14,12 @@ from pathlib import Path
 
 from ..errors import EngineError
 from .base import Engine, probe_binary, start_timeout
+from .abc import ABC
 from .nusmv import NuSMV
 from .nuxmv import NuXmv
 
-ENGINES: dict[str, type[Engine]] = {"nuxmv": NuXmv, "nusmv": NuSMV}
-DEFAULT_ORDER = ("nuxmv", "nusmv")
+ENGINES: dict[str, type[Engine]] = {"nuxmv": NuXmv, "nusmv": NuSMV, "abc": ABC}
+DEFAULT_ORDER = ("nuxmv", "nusmv", "abc")  # ABC (invariants, G F p) only when neither is found
 ORDER_ENV = "BTM_VERIFY_ENGINE"
 
 MISSING_HINT = ("run `btm-verify engine install` to build NuSMV 2.5.4, or install nuXmv "
@@ -84,6 +85,8 @@ def probe_path(path: str | os.PathLike, timeout: float | None = None) -> Engine:
         engine = cls.from_banner(p, banner, commands)
         if engine is not None:
             return engine
+    if ABC.looks_like(banner):  # ABC has no -int: its usage text answered the probe
+        return ABC.probe(p, timeout)
     raise EngineError(f"{path} is neither NuSMV nor nuXmv (its banner names neither)")
 
 
