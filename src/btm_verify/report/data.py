@@ -38,6 +38,12 @@ def _detail(node) -> str:
         parts.append(node.policy)
     if node.kind == "repeat":
         parts.append(f"{node.n} times")
+    if node.kind in ("retry", "timeout"):
+        parts.append(f"{node.n} {'failures' if node.kind == 'retry' else 'ticks'}")
+    if node.kind == "one_shot" and getattr(node, "policy", "on_completion") != "on_completion":
+        parts.append(node.policy)
+    if getattr(node, "selected", ()):
+        parts.append("selected: " + ", ".join(node.children[i].name for i in node.selected))
     if node.kind == "force":
         parts.append(f"{node.source} is {node.target}")
     if node.kind == "check" and getattr(node, "env", False):
