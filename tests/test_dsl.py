@@ -67,7 +67,7 @@ def test_design_example():
     assert guard.body[1].mode == "test" and guard.body[3].reset == "reset_on_failure"
     new_goal = model.node("new_goal")
     assert [s.choice for s in new_goal.body[:2]] == ["new_goal.goal_x#1", "new_goal.goal_y#2"]
-    assert new_goal.body[0].values == tuple(range(10))
+    assert tuple(new_goal.body[0].values) == tuple(range(10))
     live = model.specs["liveness"]
     assert live.kind == "ltl"
     (atom,) = list(F.atoms(live.formula))
@@ -129,9 +129,9 @@ def test_init_any_variants():
         tree x
     """)
     v = model.variables
-    assert v["a"].init is None and v["a"].init_choices == (0, 1, 2, 3)
+    assert v["a"].init is None and tuple(v["a"].init_choices) == (0, 1, 2, 3)
     assert v["b"].init_choices == ("green", "blue")
-    assert v["c"].init_choices == (2, 3, 4)
+    assert tuple(v["c"].init_choices) == (2, 3, 4)
     assert v["d"].init is None and v["d"].init_choices == (False, True)
 
 

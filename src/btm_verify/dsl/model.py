@@ -41,8 +41,14 @@ class IntType:
     lo: int
     hi: int
 
-    def values(self) -> list:
-        return list(range(self.lo, self.hi + 1))
+    def values(self) -> range:
+        """lo..hi as a lazy `range` (never materialised here; the checker keeps
+        every variable domain within `limits.MAX_DOMAIN` values)."""
+        return range(self.lo, self.hi + 1)
+
+    @property
+    def size(self) -> int:
+        return self.hi - self.lo + 1
 
     def __str__(self):
         return f"{self.lo}..{self.hi}"
@@ -149,11 +155,14 @@ class Ite(Expr):
 class InSet(Expr):
     """`(e1, ..., ek) in S` for a constant set S of k-tuples (k = 1: plain values).
 
-    `members` is a frozenset of tuples, even for k = 1.
+    `members` is a set of tuples, even for k = 1: a `valueset.ValueSet` from
+    the checker (points plus disjoint boxes, never enumerated; `.boxes` gives
+    the intervals), or any frozenset of tuples. The checker clips it to what
+    the left side can take, so it has at most `limits.MAX_DOMAIN` members.
     """
 
     elems: tuple[Expr, ...]
-    members: frozenset
+    members: frozenset  # or a ValueSet (a collections.abc.Set of tuples)
     type: Type = BOOL
     loc: Location | None = field(default=None, compare=False)
 
@@ -239,6 +248,8 @@ class Variable:
 
     `init` is the initial value; None means any value of `init_choices`
     (a nondeterministic initial state), which defaults to the whole domain.
+    `init_choices` is a sequence in the domain's order: a lazy `range` when
+    the values are one interval of integers, else a tuple.
     """
 
     name: str
@@ -313,11 +324,13 @@ class Assign(Stmt):
 class Choose(Stmt):
     """`var := any {values}` — a nondeterministic choice, one fresh choice per tick.
     `choice` names the choice (unique in the model); the interpreter and the
-    trace get its value from outside (environment/choices)."""
+    trace get its value from outside (environment/choices). `values` is a
+    sequence in the domain's order: a lazy `range` for an interval of
+    integers (`x := any` over 0..N), else a tuple."""
 
     id: str
     var: str
-    values: tuple
+    values: tuple  # or a range
     choice: str
     loc: Location | None = field(default=None, compare=False)
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 from ...errors import BtmError
 from ...semantics import in_domain
 from .. import model as m
+from ..valueset import Span
 
 BUILTIN_FUNCS = {"min", "max", "abs", "clamp"}
 STATUS_FUNCS = {"success", "failure", "running", "active"}
@@ -69,3 +70,22 @@ class Ctx:
 
 
 CONST_CTX = Ctx("a constant", vars=False, env=False)
+
+
+def type_column(t):
+    """The values of a (non-tuple) type as a ValueSet column, without enumerating."""
+    if isinstance(t, m.IntType):
+        return Span(t.lo, t.hi)
+    return frozenset(t.values())
+
+
+def domain_values(t):
+    """Every value of a type, in its order: a lazy `range` for integers, else a tuple."""
+    if isinstance(t, m.IntType):
+        return range(t.lo, t.hi + 1)
+    return tuple(t.values())
+
+
+def value_column(v):
+    """One value as a ValueSet column."""
+    return Span(v, v) if isinstance(v, int) and not isinstance(v, bool) else frozenset({v})

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from .. import ast_nodes as P
 from .. import model as m
-from .common import CONST_CTX, _err, _tname, _value_type
+from ..valueset import ValueSet
+from .common import CONST_CTX, _err, _tname, _value_type, type_column, value_column
 
 
 class Conditionals:
@@ -39,7 +40,7 @@ class Conditionals:
             subject = self._expr(ast.subject, ctx)
             if isinstance(subject.type, m.TupleType):
                 raise _err("case on a tuple is not supported", ast.subject.loc)
-        covered = set()
+        covered = ValueSet(None)
         for items, value_ast, loc in ast.arms:
             if subject is None:
                 if len(items) != 1 or isinstance(items[0], P.RangeE):
@@ -47,33 +48,15 @@ class Conditionals:
                                "write `case { cond: value, …, else: value }`")
                 cond = self._bool(items[0], ctx)
             else:
-                vals = []
-                for it in items:
-                    if isinstance(it, P.RangeE):
-                        vals.extend(self._set_column(it)[0])
-                        if not isinstance(subject.type, m.IntType):
-                            raise _err(f"a range cannot match {_tname(subject.type)}", it.loc)
-                    else:
-                        e = self._expr(it, CONST_CTX)
-                        if not self._compatible(e.type, subject.type):
-                            raise _err(f"case value is {_tname(e.type)} but the subject is "
-                                       f"{_tname(subject.type)}", it.loc)
-                        if isinstance(subject.type, m.EnumType) and e.type != subject.type:
-                            raise _err(f"'{e.value}' is not a {subject.type.name} value", it.loc)
-                        vals.append(e.value)
-                covered.update(vals)
-                if len(vals) == 1:
-                    cond = self._binary("==", subject, m.Lit(vals[0], _value_type(vals[0]) if not isinstance(vals[0], str) else subject.type, loc), loc)
-                else:
-                    cond = m.InSet((subject,), frozenset((v,) for v in vals), loc=loc)
-                    if isinstance(subject, m.Lit):
-                        cond = m.Lit(subject.value in vals, m.BOOL, loc)
+                arm = self._case_values(items, subject)
+                covered = covered.union(arm)
+                cond = self._case_cond(subject, arm, loc)
             arms.append((cond, self._expr(value_ast, ctx), loc))
         if ast.other is not None:
             acc = self._expr(ast.other, ctx)
         else:
             exhaustive = subject is not None and not isinstance(subject.type, m.TupleType) and \
-                set(subject.type.values()) <= covered
+                len(covered.meet_box((type_column(subject.type),))) == len(type_column(subject.type))
             if not exhaustive and not (arms and isinstance(arms[-1][0], m.Lit) and arms[-1][0].value):
                 raise _err("case without `else` does not cover every value", ast.loc,
                            "add `else: value` as the last arm")
@@ -81,3 +64,34 @@ class Conditionals:
         for cond, value, loc in reversed(arms):
             acc = self._ite(cond, value, acc, loc, "case")
         return acc
+
+    def _case_values(self, items, subject) -> ValueSet:
+        """The values one arm of `case subject { … }` matches, clipped to the
+        subject's type (never enumerated)."""
+        boxes = []
+        for it in items:
+            if isinstance(it, P.RangeE):
+                col, _ = self._set_column(it)
+                if not isinstance(subject.type, m.IntType):
+                    raise _err(f"a range cannot match {_tname(subject.type)}", it.loc)
+                boxes.append((col,))
+                continue
+            e = self._expr(it, CONST_CTX)
+            if not self._compatible(e.type, subject.type):
+                raise _err(f"case value is {_tname(e.type)} but the subject is "
+                           f"{_tname(subject.type)}", it.loc)
+            if isinstance(subject.type, m.EnumType) and e.type != subject.type:
+                raise _err(f"'{e.value}' is not a {subject.type.name} value", it.loc)
+            boxes.append((value_column(e.value),))
+        return self._clipped(ValueSet.build(1, boxes), [subject.type], items[0].loc,
+                             "the values of the case arm")
+
+    def _case_cond(self, subject, arm: ValueSet, loc):
+        """`subject == v` for one value, `subject in {…}` for more, false for none."""
+        if isinstance(subject, m.Lit) or not len(arm):
+            return m.Lit((subject.value,) in arm if isinstance(subject, m.Lit) else False, m.BOOL, loc)
+        if len(arm) == 1:
+            v = next(iter(arm))[0]
+            return self._binary("==", subject, m.Lit(v, _value_type(v) if not isinstance(v, str)
+                                                     else subject.type, loc), loc)
+        return m.InSet((subject,), arm, loc=loc)

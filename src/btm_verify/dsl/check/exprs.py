@@ -12,6 +12,7 @@ import difflib
 from .. import ast_nodes as P
 from .. import model as m
 from ...semantics import BOOL_RESULT, apply_binary, apply_unary, intervals
+from ..limits import check_int
 from .common import BUILTIN_FUNCS, STATUS_FUNCS, Ctx, _a, _err, _kind, _tname, _value_type
 
 
@@ -52,6 +53,7 @@ class Expressions:
         return meth(ast, ctx)
 
     def _e_Num(self, ast, ctx):
+        check_int(ast.value, ast.loc, "the number")
         return m.Lit(ast.value, m.IntType(ast.value, ast.value), ast.loc)
 
     def _e_BoolLit(self, ast, ctx):

@@ -11,6 +11,7 @@ from ...ltl import formula as F
 from ...ltl.abstraction import abstract
 from .. import ast_nodes as P
 from .. import model as m
+from ..limits import check_size
 from .common import Ctx, _err
 
 
@@ -135,7 +136,9 @@ class Formulas:
             if isinstance(val, (P.SetE, P.RangeE)) or (
                     isinstance(val, P.Name) and self.decls.get(val.name, ("",))[0] == "constant"
                     and isinstance(self._const(val.name, val.loc), tuple)):
-                out[key] = self._set(val)[0]
+                members = self._set(val)[0]
+                check_size(len(members), loc, f"view key '{key}'")
+                out[key] = frozenset(members)  # views are drawn cell by cell
                 continue
             e = self._expr(val, ctx)
             out[key] = e.value if isinstance(e, m.Lit) else e

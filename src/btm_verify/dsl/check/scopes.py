@@ -12,7 +12,9 @@ from pathlib import Path
 from .. import ast_nodes as P
 from .. import model as m
 from ..grammar import reserved_words
-from .common import CONST_CTX, RESERVED, _a, _err, _fmt, _in_domain, _tname
+from ..limits import check_int, check_size
+from ..valueset import ValueSet, box_minus
+from .common import CONST_CTX, RESERVED, _a, _err, _fmt, _in_domain, _tname, domain_values, type_column
 
 
 class Scopes:
@@ -94,7 +96,7 @@ class Scopes:
         e = self._expr(ast, CONST_CTX)
         if not isinstance(e, m.Lit) or not isinstance(e.type, m.IntType):
             raise _err(f"{what} must be a constant integer", ast.loc)
-        return e.value
+        return check_int(e.value, ast.loc, what)
 
     def _type(self, ast) -> m.Type:
         if isinstance(ast, P.BoolT):
@@ -108,15 +110,17 @@ class Scopes:
             if d and d[0] == "constant":
                 v = self._const(ast.name, ast.loc)
                 if isinstance(v, tuple) and v[0] == "set" and v[2] == 1 and v[3] == ("int",):
-                    vals = sorted(x[0] for x in v[1])
-                    if vals and vals == list(range(vals[0], vals[-1] + 1)):
-                        return m.IntType(vals[0], vals[-1])
+                    span = v[1].as_span()
+                    if span is not None:
+                        check_size(span[1] - span[0] + 1, ast.loc, f"the type {ast.name}")
+                        return m.IntType(*span)
             raise self._undefined(ast.name, ast.loc, "type", pool=list(self.enums) + ["bool"])
         if isinstance(ast, P.RangeT):
             lo = self._const_int(ast.lo, "a range bound")
             hi = self._const_int(ast.hi, "a range bound")
             if lo > hi:
                 raise _err(f"empty range {lo}..{hi}", ast.loc, "write the lower bound first")
+            check_size(hi - lo + 1, ast.loc, f"the domain {lo}..{hi}")
             return m.IntType(lo, hi)
         raise _err("expected a type", ast.loc)
 
@@ -138,21 +142,28 @@ class Scopes:
             if d.init is not None and d.init[1] is not None:
                 choices = self._choices(d.init[1], t, f"initial value of '{d.name}'")
             else:
-                choices = tuple(t.values())
+                choices = domain_values(t)
             return m.Variable(d.name, t, d.env, None, choices, d.loc)
         value = self._const_value(d.init[1], t, f"the initial value of '{d.name}'")
         return m.Variable(d.name, t, d.env, value, (), d.loc)
 
-    def _choices(self, ast, t, what) -> tuple:
+    def _choices(self, ast, t, what):
+        """The values of a set for `any`, in the domain's order: a `range` when
+        they are one interval of integers, else a tuple. Every value must be
+        in the domain `t`; nothing is enumerated beyond the domain."""
         members, arity, kinds = self._set(ast)
         if arity not in (None, 1):
             raise _err(f"{what}: a set of {arity}-tuples", ast.loc, "give a set of single values")
-        vals = [x[0] for x in members]
-        if not vals:
+        if not len(members):
             raise _err(f"{what}: the set is empty", ast.loc, "give at least one value")
-        for v in vals:
-            if not _in_domain(v, t):
-                raise _err(f"{what}: {_fmt(v)} is outside the domain {t}", ast.loc,
-                           f"use values in {t}")
-        order = {v: i for i, v in enumerate(t.values())}
-        return tuple(sorted(set(vals), key=lambda v: order[v]))
+        inside = members.meet_box((type_column(t),))
+        if len(inside) != len(members):
+            bad = next(iter(ValueSet.build(1, [p for b in members.boxes for p in box_minus(b, (type_column(t),))],
+                                           [x for x in members.points if x not in inside])))[0]
+            raise _err(f"{what}: {_fmt(bad)} is outside the domain {t}", ast.loc,
+                       f"use values in {t}")
+        span = inside.as_span()
+        if span is not None:
+            return range(span[0], span[1] + 1)
+        order = {v: i for i, v in enumerate(t.values())} if not isinstance(t, m.IntType) else None
+        return tuple(sorted((x[0] for x in inside), key=(lambda v: v) if order is None else order.__getitem__))

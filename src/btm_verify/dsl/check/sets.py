@@ -1,62 +1,50 @@
 """Constant sets (`{a, b..c, (x, 0..3)}`, ranges, named set constants) and `in`."""
 from __future__ import annotations
 
-import itertools
-
 from .. import ast_nodes as P
 from .. import model as m
-from .common import CONST_CTX, _err, _kind, _tname, _value_type
+from ..limits import check_size
+from ..valueset import Span, ValueSet
+from .common import CONST_CTX, _err, _kind, _tname, _value_type, type_column, value_column
 
 
 class Sets:
-    """Part of `Checker`: turns set ASTs into (members, arity, column kinds)."""
+    """Part of `Checker`: set ASTs → (ValueSet, arity, column kinds), never enumerated."""
 
     def _set_column(self, item):
-        """Values of one tuple component (a constant or a range)."""
+        """One tuple component (a constant or a range) → (column, kind): a `Span`
+        for integers, a one-value frozenset otherwise."""
         if isinstance(item, P.RangeE):
             lo = self._const_int(item.lo, "a range bound")
             hi = self._const_int(item.hi, "a range bound")
             if lo > hi:
                 raise _err(f"empty range {lo}..{hi}", item.loc, "write the lower bound first")
-            return list(range(lo, hi + 1)), "int"
+            return Span(lo, hi), "int"
         e = self._expr(item, CONST_CTX)
         if not isinstance(e, m.Lit):
             raise _err("set elements must be constants", item.loc)
-        return [e.value], _kind(e.type)
+        return value_column(e.value), _kind(e.type)
 
     def _set(self, ast):
-        """A set AST → (frozenset of tuples, arity, column kinds). Arity None for {}."""
+        """A set AST → (ValueSet, arity, column kinds). Arity None for {}."""
         if isinstance(ast, P.RangeE):
-            vals, kind = self._set_column(ast)
-            return frozenset((v,) for v in vals), 1, ("int",)
+            col, kind = self._set_column(ast)
+            return ValueSet.build(1, [(col,)]), 1, ("int",)
         if isinstance(ast, P.Name):
-            d = self.decls.get(ast.name)
-            if d is None:
-                raise self._undefined(ast.name, ast.loc, "set")
-            if d[0] != "constant":
-                raise _err(f"'{ast.name}' is a {d[0]}, not a set", ast.loc,
-                           "write a set {a, b, …}, a range lo..hi or the name of a set constant")
-            v = self._const(ast.name, ast.loc)
-            if not (isinstance(v, tuple) and v[0] == "set"):
-                return frozenset({(v,)}), 1, (_kind(_value_type(v)) if not isinstance(v, str)
-                                              else self.members[v].name,)
-            return v[1], v[2], v[3]
+            return self._named_set(ast)
         if not isinstance(ast, P.SetE):
             raise _err("expected a set: {a, b, …}, a range lo..hi or a set constant", ast.loc)
-        members, arity, kinds = set(), None, None
+        boxes, points, arity, kinds = [], [], None, None
         for item in ast.items:
             if isinstance(item, P.Name) and self.decls.get(item.name, ("",))[0] == "constant" and \
                     isinstance(self._const(item.name, item.loc), tuple):
                 sub, a, k = self._set(item)
-                rows = list(sub)
-            elif isinstance(item, P.TupleE):
-                cols = [self._set_column(c) for c in item.items]
-                rows = list(itertools.product(*[c[0] for c in cols]))
-                a, k = len(cols), tuple(c[1] for c in cols)
+                boxes.extend(sub.boxes)
+                points.extend(sub.points)
             else:
-                vals, kind = self._set_column(item)
-                rows = [(v,) for v in vals]
-                a, k = 1, (kind,)
+                cols = [self._set_column(c) for c in (item.items if isinstance(item, P.TupleE) else [item])]
+                a, k = len(cols), tuple(c[1] for c in cols)
+                boxes.append(tuple(c[0] for c in cols))
             if a is None:
                 continue
             if arity is None:
@@ -68,8 +56,27 @@ class Sets:
                 for i, (k1, k2) in enumerate(zip(kinds, k)):
                     if k1 != k2:
                         raise _err(f"set mixes {k1} and {k2} values in component {i + 1}", item.loc)
-            members.update(rows)
-        return frozenset(members), arity, tuple(kinds) if kinds else None
+        return ValueSet.build(arity, boxes, points), arity, tuple(kinds) if kinds else None
+
+    def _named_set(self, ast: P.Name):
+        d = self.decls.get(ast.name)
+        if d is None:
+            raise self._undefined(ast.name, ast.loc, "set")
+        if d[0] != "constant":
+            raise _err(f"'{ast.name}' is a {d[0]}, not a set", ast.loc,
+                       "write a set {a, b, …}, a range lo..hi or the name of a set constant")
+        v = self._const(ast.name, ast.loc)
+        if not (isinstance(v, tuple) and v[0] == "set"):
+            kind = _kind(_value_type(v)) if not isinstance(v, str) else self.members[v].name
+            return ValueSet.of({(v,)}, 1), 1, (kind,)
+        return v[1], v[2], v[3]
+
+    def _clipped(self, members: ValueSet, types, loc, what) -> ValueSet:
+        """The members that values of `types` (one per component) can equal; at
+        most MAX_DOMAIN of them (the engines enumerate them)."""
+        clipped = members.meet_box(tuple(type_column(t) for t in types))
+        check_size(len(clipped), loc, what)
+        return clipped
 
     def _e_TupleE(self, ast, ctx):
         raise _err("a tuple can only stand on the left of `in` or as a table key", ast.loc,
@@ -93,4 +100,8 @@ class Sets:
                                lhs[i].loc)
         if all(isinstance(e, m.Lit) for e in es):
             return m.Lit(tuple(e.value for e in es) in members, m.BOOL, ast.loc)
+        if arity is None:
+            return m.Lit(False, m.BOOL, ast.loc)
+        members = self._clipped(members, [e.type for e in es], ast.loc,
+                                "the part of the set the left side of `in` can take")
         return m.InSet(tuple(es), members, loc=ast.loc)

@@ -5,7 +5,7 @@ from dataclasses import replace
 
 from .. import ast_nodes as P
 from .. import model as m
-from .common import _err, _in_domain, _tname
+from .common import _err, _in_domain, _tname, domain_values
 
 
 class Statements:
@@ -23,7 +23,7 @@ class Statements:
                 out.append(m.Assign(sid, s.var, e, s.loc))
             elif isinstance(s, P.SChoose):
                 var = self._target(s.var, s.loc)
-                vals = tuple(var.type.values()) if s.values is None else self._choices(
+                vals = domain_values(var.type) if s.values is None else self._choices(
                     s.values, var.type, f"`{s.var} := any`")
                 out.append(m.Choose(sid, s.var, vals, f"{owner}.{s.var}#{counter[0]}", s.loc))
             elif isinstance(s, P.SMonitor):

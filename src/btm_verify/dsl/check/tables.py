@@ -7,6 +7,8 @@ from pathlib import Path
 from ...errors import Location
 from .. import ast_nodes as P
 from .. import model as m
+from ..limits import check_size
+from ..valueset import Span, box_size, box_values
 from .common import _err, _fmt, _in_domain
 
 
@@ -31,28 +33,7 @@ class Tables:
             default = self._const_value(d.default, result, f"the default of table '{d.name}'")
         rows: dict = {}
         if d.file is None:
-            for key_ast, val_ast, loc in d.rows:
-                if isinstance(key_ast, P.TupleE):
-                    cols = [self._set_column(c) for c in key_ast.items]
-                    if len(cols) != len(params):
-                        raise _err(f"row key has {len(cols)} components, table '{d.name}' has "
-                                   f"{len(params)} parameters", key_ast.loc)
-                else:
-                    if len(params) != 1:
-                        raise _err(f"table '{d.name}' has {len(params)} parameters; write the key as a tuple",
-                                   key_ast.loc)
-                    cols = [self._set_column(key_ast)]
-                for i, ((vals, kind), pt) in enumerate(zip(cols, params)):
-                    for v in vals:
-                        if not _in_domain(v, pt):
-                            raise _err(f"key component {i + 1} = {_fmt(v)} is outside the parameter's domain {pt}",
-                                       key_ast.loc, f"use keys in {pt}")
-                value = self._const_value(val_ast, result, "the table value")
-                for key in itertools.product(*[c[0] for c in cols]):
-                    if key in rows:
-                        raise _err(f"row {_fmt(key)} of table '{d.name}' is given twice", loc,
-                                   "remove one of the rows")
-                    rows[key] = value
+            rows = self._inline_rows(d, params, result)
         else:
             rows = self._csv(d, params, result)
         if default is None:
@@ -68,6 +49,35 @@ class Tables:
         t = m.Table(d.name, tuple(params), result, rows, default, d.loc, source)
         self.tables[d.name] = t
         return t
+
+    def _inline_rows(self, d: P.TableDecl, params, result) -> dict:
+        """Rows `key: value` (a key component may be a range) → {key tuple: value}.
+        Keys are checked against the parameter domains before any is enumerated."""
+        rows: dict = {}
+        for key_ast, val_ast, loc in d.rows:
+            if isinstance(key_ast, P.TupleE):
+                cols = [self._set_column(c)[0] for c in key_ast.items]
+                if len(cols) != len(params):
+                    raise _err(f"row key has {len(cols)} components, table '{d.name}' has "
+                               f"{len(params)} parameters", key_ast.loc)
+            else:
+                if len(params) != 1:
+                    raise _err(f"table '{d.name}' has {len(params)} parameters; write the key as a tuple",
+                               key_ast.loc)
+                cols = [self._set_column(key_ast)[0]]
+            for i, (col, pt) in enumerate(zip(cols, params)):
+                outside = [v for v in _col_ends(col) if not _in_domain(v, pt)]
+                if outside:
+                    raise _err(f"key component {i + 1} = {_fmt(outside[0])} is outside the parameter's "
+                               f"domain {pt}", key_ast.loc, f"use keys in {pt}")
+            value = self._const_value(val_ast, result, "the table value")
+            check_size(len(rows) + box_size(tuple(cols)), loc, f"table '{d.name}'")
+            for key in box_values(tuple(cols)):
+                if key in rows:
+                    raise _err(f"row {_fmt(key)} of table '{d.name}' is given twice", loc,
+                               "remove one of the rows")
+                rows[key] = value
+        return rows
 
     def _parse_cell(self, text, t):
         s = text.strip()
@@ -125,3 +135,9 @@ class Tables:
                            "remove one of the rows")
             rows[key] = values[-1]
         return rows
+
+
+def _col_ends(col) -> list:
+    """The values of a key column that decide whether it fits a domain: the
+    ends of a range (domains are intervals), or the values themselves."""
+    return [col.lo, col.hi] if isinstance(col, Span) else list(col)

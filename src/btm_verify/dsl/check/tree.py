@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from .. import ast_nodes as P
 from .. import model as m
+from ..limits import check_size
 from .common import Ctx, _err
 from .statements import _rename_stmts
 
@@ -118,6 +119,7 @@ class Tree:
             if n < 1:
                 raise _err(f"{what} {n} must be at least 1", t.arg.loc,
                            f"write `{t.kind} N child` with N >= 1")
+            check_size(n + 1, t.arg.loc, f"the counter of {t.kind} {n} (0..{n})")
             cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[t.kind]
             return cls(nid, t.name, child, n, t.loc)
         policy = _ONE_SHOT_POLICY[t.arg]

@@ -1,0 +1,239 @@
+"""Finite sets of k-tuples kept symbolic: explicit points plus disjoint boxes.
+
+`{0..1000000000}` or `{(0..99999, 0..99999)}` cost a few objects, not a
+billion tuples. A `ValueSet` is a `collections.abc.Set` of tuples (k = 1:
+1-tuples), so `t in s`, `len(s)` and `s == frozenset(...)` work as for a
+frozenset; iterating a set enumerates it (callers do that only for sets the
+checker has bounded, see limits.py).
+
+Representation: `points` is a frozenset of tuples; `boxes` is a tuple of
+boxes, pairwise disjoint and disjoint from `points`, each bigger than
+`SMALL` values. A box is a tuple of columns, one per component: a `Span`
+(integers lo..hi) or a frozenset of values (booleans, enum members).
+Boxes of at most `SMALL` values are stored as points.
+"""
+from __future__ import annotations
+
+import itertools
+from collections.abc import Set
+from dataclasses import dataclass
+from typing import Iterable, Iterator
+
+from ..semantics import is_int
+
+SMALL = 1024
+"""Boxes with at most this many values are enumerated into `points`."""
+
+_HASH_ENUM = 100_000
+"""Sets up to this size hash (and compare) like the frozenset of their values."""
+
+
+@dataclass(frozen=True)
+class Span:
+    """The integers lo..hi (lo <= hi), never enumerated unless iterated."""
+
+    lo: int
+    hi: int
+
+    def __len__(self) -> int:
+        return self.hi - self.lo + 1
+
+    def __contains__(self, v) -> bool:
+        return is_int(v) and self.lo <= v <= self.hi
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(range(self.lo, self.hi + 1))
+
+
+def _col_size(c) -> int:
+    return len(c)
+
+
+def box_size(box: tuple) -> int:
+    n = 1
+    for c in box:
+        n *= _col_size(c)
+    return n
+
+
+def _col_meet(a, b):
+    """The intersection of two columns, or None when empty."""
+    if isinstance(a, Span) and isinstance(b, Span):
+        lo, hi = max(a.lo, b.lo), min(a.hi, b.hi)
+        return Span(lo, hi) if lo <= hi else None
+    if isinstance(a, Span):
+        a, b = b, a
+    common = frozenset(v for v in a if v in b)
+    return common or None
+
+
+def _col_minus(a, b) -> list:
+    """a minus b as a list of columns (at most two)."""
+    if isinstance(a, Span) and isinstance(b, Span):
+        out = []
+        if a.lo < b.lo:
+            out.append(Span(a.lo, min(a.hi, b.lo - 1)))
+        if a.hi > b.hi:
+            out.append(Span(max(a.lo, b.hi + 1), a.hi))
+        return out
+    if isinstance(a, Span):  # b is a small explicit column: keep the points of a outside b
+        cuts = sorted(v for v in b if v in a)
+        out, lo = [], a.lo
+        for v in cuts:
+            if lo <= v - 1:
+                out.append(Span(lo, v - 1))
+            lo = v + 1
+        if lo <= a.hi:
+            out.append(Span(lo, a.hi))
+        return out
+    rest = frozenset(v for v in a if v not in b)
+    return [rest] if rest else []
+
+
+def box_meet(a: tuple, b: tuple):
+    cols = []
+    for x, y in zip(a, b):
+        c = _col_meet(x, y)
+        if c is None:
+            return None
+        cols.append(c)
+    return tuple(cols)
+
+
+def box_minus(a: tuple, b: tuple) -> list:
+    """a minus b as disjoint boxes."""
+    if box_meet(a, b) is None:
+        return [a]
+    out, rest = [], list(a)
+    for i, ec in enumerate(b):
+        for piece in _col_minus(rest[i], ec):
+            out.append(tuple(rest[:i] + [piece] + rest[i + 1:]))
+        rest[i] = _col_meet(rest[i], ec)
+    return out
+
+
+def box_contains(box: tuple, t: tuple) -> bool:
+    return len(t) == len(box) and all(v in c for v, c in zip(t, box))
+
+
+def box_values(box: tuple) -> Iterator[tuple]:
+    return itertools.product(*box)
+
+
+class ValueSet(Set):
+    """A finite set of `arity`-tuples (arity None: the empty set `{}`)."""
+
+    __slots__ = ("arity", "points", "boxes", "_len", "_hash")
+
+    def __init__(self, arity, points: frozenset = frozenset(), boxes: tuple = ()):
+        self.arity = arity
+        self.points = points
+        self.boxes = boxes
+        self._len = len(points) + sum(box_size(b) for b in boxes)
+        self._hash = None
+
+    # ----- building
+
+    @classmethod
+    def build(cls, arity, boxes: Iterable[tuple] = (), points: Iterable[tuple] = ()) -> "ValueSet":
+        """The union of `boxes` and `points` (any overlaps), normalised."""
+        pts = set(points)
+        bigs: list = []
+        for b in boxes:
+            if box_size(b) <= SMALL:
+                pts.update(box_values(b))
+                continue
+            pieces = [b]
+            for e in bigs:
+                pieces = [q for p in pieces for q in box_minus(p, e)]
+            for p in pieces:
+                if box_size(p) <= SMALL:
+                    pts.update(box_values(p))
+                else:
+                    bigs.append(p)
+        if bigs:
+            pts = {t for t in pts if not any(box_contains(b, t) for b in bigs)}
+        return cls(arity, frozenset(pts), tuple(bigs))
+
+    @classmethod
+    def of(cls, values: Iterable[tuple], arity=None) -> "ValueSet":
+        """The set of the given tuples."""
+        pts = frozenset(values)
+        if arity is None and pts:
+            arity = len(next(iter(pts)))
+        return cls(arity, pts, ())
+
+    def meet_box(self, box: tuple) -> "ValueSet":
+        """The members inside `box` (one column per component)."""
+        pts = [t for t in self.points if box_contains(box, t)]
+        parts = [m for b in self.boxes if (m := box_meet(b, box)) is not None]
+        return ValueSet.build(self.arity, parts, pts)
+
+    def union(self, other: "ValueSet") -> "ValueSet":
+        return ValueSet.build(self.arity if self.arity is not None else other.arity,
+                              self.boxes + other.boxes, self.points | other.points)
+
+    # ----- queries
+
+    def __len__(self) -> int:
+        return self._len
+
+    def __contains__(self, t) -> bool:
+        if t in self.points:
+            return True
+        return isinstance(t, tuple) and any(box_contains(b, t) for b in self.boxes)
+
+    def __iter__(self) -> Iterator[tuple]:
+        yield from self.points
+        for b in self.boxes:
+            yield from box_values(b)
+
+    def as_span(self):
+        """(lo, hi) if this is a set of single integers forming one interval, else None."""
+        if self.arity != 1 or not self._len:
+            return None
+        los = [b[0].lo for b in self.boxes if isinstance(b[0], Span)]
+        his = [b[0].hi for b in self.boxes if isinstance(b[0], Span)]
+        vals = [t[0] for t in self.points]
+        if not all(is_int(v) for v in vals) or len(los) != len(self.boxes):
+            return None
+        lo, hi = min(los + vals), max(his + vals)
+        return (lo, hi) if hi - lo + 1 == self._len else None
+
+    def column_values(self, i: int) -> Iterator:
+        """The distinct values of component i, in no particular order (enumerates spans)."""
+        seen = set()
+        for t in self.points:
+            if t[i] not in seen:
+                seen.add(t[i])
+                yield t[i]
+        for b in self.boxes:
+            for v in b[i]:
+                if v not in seen:
+                    seen.add(v)
+                    yield v
+
+    @classmethod
+    def _from_iterable(cls, it):
+        return frozenset(it)
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Set):
+            return NotImplemented
+        if len(self) != len(other):
+            return False
+        if isinstance(other, ValueSet) and self.points == other.points and set(self.boxes) == set(other.boxes):
+            return True
+        if isinstance(other, ValueSet) and len(self) > _HASH_ENUM:
+            return all(box_size(b) == len(other.meet_box(b)) for b in self.boxes) and \
+                all(t in other for t in self.points)
+        return all(t in self for t in other)
+
+    def __hash__(self) -> int:
+        if self._hash is None:
+            self._hash = hash(frozenset(self)) if self._len <= _HASH_ENUM else \
+                hash((self.points, frozenset(self.boxes)))
+        return self._hash
+
+    def __repr__(self) -> str:
+        return f"ValueSet(arity={self.arity}, points={set(self.points) or '{}'}, boxes={list(self.boxes)})"
