@@ -15,7 +15,9 @@ peak resident memory of the NuSMV process (from wait4's rusage), and the .smv
 size. `liveness` (LTL) is checked up to --ltl-max, `liveness_ctl` (the same
 property as CTL AG AF) up to --live-max; bigger grids are skipped, not failed.
 
-Writes bench_results/design_time.csv and bench_results/design_time.png.
+Writes bench_results/design_time.csv and bench_results/design_time.png;
+`--plot` (alone) redraws the scaling figure from the saved CSVs as
+bench_results/scaling.svg and .png (scripts/plot_bench.py).
 """
 from __future__ import annotations
 
@@ -172,7 +174,14 @@ def main(argv=None) -> int:
     ap.add_argument("--baseline", action="store_true",
                     help="also run the hand-written .smv of gen_drone.reference_smv (same system)")
     ap.add_argument("--out", type=Path, default=OUT, help="output folder (default bench_results/)")
+    ap.add_argument("--plot", action="store_true",
+                    help="run nothing: draw the scaling figure OUT/scaling.svg/.png from the CSVs in OUT "
+                         "(scripts/plot_bench.py)")
     args = ap.parse_args(argv)
+    if args.plot:
+        import plot_bench
+
+        return plot_bench.main(["--dir", str(args.out)])
     nusmv = find_nusmv(args.engine)
     args.out.mkdir(parents=True, exist_ok=True)
     kinds = {"safety": "invariant", "liveness": "ltl", "liveness_ctl": "ctl"}
