@@ -27,7 +27,8 @@ def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[
     `spec_files`, dsl/spec_files.py) without the named monitors."""
     from .dsl import load
 
-    model = load(str(path), spec_files=list(spec_files))
+    spec_files = list(spec_files)
+    model = load(str(path), spec_files=spec_files) if spec_files else load(str(path))
     without = list(without_monitors)
     return model.without_monitors(without) if without else model
 
