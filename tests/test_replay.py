@@ -106,3 +106,14 @@ def test_a_renamed_variable_is_a_clear_error(report, tmp_path, capsys):
         t["final_state"]["xpos"] = t["final_state"].pop("x")
     rc, err = _replay(tmp_path, capsys, doc)
     assert rc == 2 and "'xpos'" in err and "does not have" in err and err.count("\n") == 1
+
+
+def test_replay_html_never_writes_over_its_inputs(report, capsys):
+    d, doc = report
+    rpt = d / "r.json"
+    before = rpt.read_bytes()
+    for target in (rpt, d / "design_drone.bt", d / "design_drone.policy.csv"):
+        for force in ([], ["--force"]):
+            assert main(["replay", str(rpt), "--html", str(target), *force]) == 2
+            assert "refusing" in capsys.readouterr().err
+    assert rpt.read_bytes() == before

@@ -14,7 +14,7 @@ from .. import terminal
 from ..errors import BtmError
 from ..traces.render import render
 from ..traces.report_file import load_report, model_digest
-from ._shared import show_view
+from ._shared import add_force_argument, show_view
 
 
 def add_arguments(p):
@@ -23,6 +23,7 @@ def add_arguments(p):
     p.add_argument("--no-view", action="store_true",
                    help="show the saved trace only, without the model's picture (e.g. after the model changed)")
     p.add_argument("--html", metavar="PATH", help="also write the report as an interactive HTML page (one file)")
+    add_force_argument(p)
 
 
 def run(args) -> int:
@@ -58,7 +59,8 @@ def _write_html(args, report, trace):
     with open(args.trace, encoding="utf-8") as fh:
         data = json.load(fh)  # load_report checked its shape
     inputs = [args.trace] + (model_inputs(model) if model is not None else [])
-    write_text(args.html, saved_report_html(data, model, args.spec), inputs=inputs, option="--html")
+    write_text(args.html, saved_report_html(data, model, args.spec), inputs=inputs, force=args.force,
+               option="--html")
 
 
 def _model_of(trace, report):
