@@ -106,3 +106,11 @@ def test_json_report_says_who_wrote_it_and_of_which_model(tmp_path, nusmv):
     notes.write_text('{"mine": 1}')
     run = cli("check", COUNTER, "--spec", "bounded", "--json", notes, "-q")
     assert run.returncode == 2 and "--force" in run.stderr and notes.read_text() == '{"mine": 1}'
+
+
+def test_a_model_without_specs_is_a_located_error(tmp_path):
+    bare = tmp_path / "bare.bt"
+    bare.write_text("model m\nblackboard { n: 0..3 = 0 }\naction a { n := 1; return success }\ntree a\n")
+    run = cli("check", bare)
+    assert run.returncode == 2
+    assert run.stderr.startswith(f"{bare}:1:1: error: the model m has no spec")

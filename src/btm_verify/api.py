@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Iterable
 
-from .errors import BtmError, EngineError
+from .errors import BtmError, EngineError, Location
 from .pipeline import Lowered, MonitorOptions, build_monitors, load_model, lower_model
 from .simulation import SimResult, run_simulation
 
@@ -89,7 +89,8 @@ def select_specs(model, names: Iterable[str] | None = None) -> list:
     """The model's specs named by `names` (all of them if none), in the given order."""
     names = list(names or [])
     if not model.specs:
-        raise BtmError(f"{model.file}: the model has no spec", hint="add e.g. `spec safe = invariant …`")
+        raise BtmError(f"the model {model.name} has no spec", Location(model.file, 1, 1),
+                       hint="add e.g. `spec safe = invariant …`")
     if not names:
         return list(model.specs.values())
     unknown = [n for n in names if n not in model.specs]
