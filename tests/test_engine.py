@@ -37,7 +37,7 @@ def test_engine_order_env(monkeypatch):
     monkeypatch.setenv("BTM_VERIFY_ENGINE", "nusmv, nuxmv")
     assert engine_order() == ["nusmv", "nuxmv"]
     monkeypatch.delenv("BTM_VERIFY_ENGINE")
-    assert engine_order() == ["nuxmv", "nusmv"]
+    assert engine_order() == ["nuxmv", "nusmv", "abc"]  # ABC only when neither SMV engine is found
     monkeypatch.setenv("BTM_VERIFY_ENGINE", "spin")
     with pytest.raises(EngineError, match="unknown engine"):
         engine_order()
