@@ -127,3 +127,16 @@ def test_pipeline_and_api_take_no_argparse_namespaces():
     for name in ("pipeline.py", "api.py"):
         text = (PKG / name).read_text()
         assert "argparse" not in text and "args." not in text, name
+
+
+def test_only_the_cli_imports_the_command_layer():
+    """The API and everything below it never reach up into commands/ or cli.py."""
+    bad = []
+    for f in sorted(PKG.rglob("*.py")):
+        rel = f.relative_to(PKG)
+        if rel.parts[0] == "commands" or rel.name == "cli.py":
+            continue
+        for line, mod in imports_of(f):
+            if mod.startswith(("btm_verify.commands", "btm_verify.cli")):
+                bad.append(f"{rel}:{line}: imports {mod}")
+    assert bad == []
