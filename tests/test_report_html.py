@@ -248,3 +248,13 @@ def test_hostile_strings_in_the_model_are_shown_not_run(browser, tmp_path):
         facts = browser.execute_script("return document.querySelector('header dl').textContent")
         assert str(model) in facts
     screenshot(browser, "hostile_model")
+
+
+def test_a_run_where_every_spec_holds_has_no_viewer(browser, tmp_path):
+    page = tmp_path / "ok.html"
+    assert main(["check", str(MEMORY), "-q", "--spec", "first_tick_runs", "--html", str(page)]) == 0
+    open_page(browser, page)
+    rows = browser.execute_script(
+        "return [...document.querySelectorAll('#specs tbody tr')].map(r => [r.dataset.spec, r.querySelector('.verdict').textContent])")
+    assert rows == [["first_tick_runs", "holds"]]
+    assert browser.execute_script("return document.querySelector('#viewer .empty').textContent") == "none: no spec is violated"

@@ -264,126 +264,168 @@
   }
 
   /* ---------------------------------------------------------------- the viewer */
+  function traceTitle(t) {
+    const loop = isLasso(t) ? t.loop_start : null;
+    return [el("strong", {}, `spec ${t.spec}`), ` (${t.kind}) `, el("span", { class: "verdict-violated verdict" }, String(t.verdict).toUpperCase()),
+      `  counterexample of ${plural(t.ticks.length, "tick")}, ` + (loop !== null ? `lasso: ticks ${loop}..${t.ticks.length - 1} repeat forever` : "finite path"),
+      t.without_monitors && t.without_monitors.length ? `  [without monitor ${t.without_monitors.join(", ")}]` : "",
+      t.confirmed ? el("small", {}, "  confirmed: the interpreter replayed every tick to the same states") : "",
+      t.note ? el("small", {}, "  " + t.note) : ""];
+  }
+
+  function stepLabel(trace, step) {
+    if (step.kind === "end") return `end: the final state (after tick ${step.index - 1})`;
+    const loop = isLasso(trace) ? trace.loop_start : null, last = trace.ticks.length - 1;
+    return `tick ${step.index} of ${last}` + (loop !== null && step.index >= loop ? `  \u21ba in the loop (ticks ${loop}..${last})` : "")
+      + (loop !== null && step.index === last ? `, then back to tick ${loop}` : "");
+  }
+
+  class Viewer {
+    /* One counterexample at a time: the controls, the tree, the side panels. */
+    constructor(root, traces) {
+      this.traces = traces;
+      this.trace = null; this.steps = []; this.k = 0; this.picked = null; this.timer = null; this.loopOnly = false;
+      this.buildControls();
+      this.treePane = el("div", { class: "pane tree-pane" });
+      this.side = el("div", { class: "pane side" });
+      const fit = el("label", { class: "fit" }, el("input", { type: "checkbox", id: "fit-tree" }), " fit tree to pane");
+      fit.firstChild.addEventListener("change", (ev) => this.treePane.classList.toggle("fitted", ev.target.checked));
+      this.section = el("section", { id: "viewer" }, el("h2", {}, "Counterexample"), this.tabs, this.title,
+        el("div", { class: "controls" }, Object.values(this.buttons), this.slider, this.label),
+        this.strip, el("div", { class: "panes" }, el("div", { class: "tree-col" }, fit, this.treePane), this.side));
+      root.appendChild(this.section);
+      this.tree = treeSvg((id) => this.pick(id));
+      this.treePane.appendChild(this.tree.svg);
+      if (DATA.tree.partial) this.treePane.appendChild(el("p", { class: "note" }, "The model file was not found: the tree shows only the nodes that ran."));
+      document.addEventListener("keydown", (ev) => this.onKey(ev));
+    }
+
+    buildControls() {
+      this.tabs = el("nav", { class: "tabs" }, this.traces.length > 1 ? this.traces.map((x) => el("button", { type: "button", class: "tab", "data-index": x.i }, x.r.spec)) : null);
+      this.tabs.addEventListener("click", (ev) => { const b = ev.target.closest("button.tab"); if (b) this.select(Number(b.dataset.index)); });
+      this.title = el("p", { class: "trace-title" });
+      this.slider = el("input", { type: "range", id: "tick-slider", min: 0, max: 0, value: 0, "aria-label": "tick" });
+      this.slider.addEventListener("input", () => { this.stop(); this.show(Number(this.slider.value)); });
+      this.label = el("span", { id: "tick-label" });
+      this.strip = el("div", { id: "strip", "aria-hidden": "true" });
+      const btn = (id, text, tip, action) => {
+        const b = el("button", { type: "button", id, title: tip }, text);
+        b.addEventListener("click", action);
+        return b;
+      };
+      this.buttons = {
+        first: btn("first", "|\u25c0", "first tick (Home)", () => { this.stop(); this.show(0); }),
+        prev: btn("prev", "\u25c0", "previous tick (\u2190)", () => { this.stop(); this.show(this.k - 1); }),
+        play: btn("play", "\u25b6 play", "play the run (space)", () => this.togglePlay()),
+        next: btn("next", "\u25b6", "next tick (\u2192)", () => { this.stop(); this.advance(); }),
+        last: btn("last", "\u25b6|", "last step (End)", () => { this.stop(); this.show(this.steps.length - 1); }),
+        loop: btn("play-loop", "\u21ba play loop", "play the lasso's loop forever (L)", () => this.play(true)),
+      };
+    }
+
+    select(index) {
+      const x = this.traces.find((t) => t.i === index) || this.traces[0];
+      this.stop();
+      this.trace = x.r.trace;
+      this.steps = stepsOf(this.trace);
+      this.tabs.querySelectorAll(".tab").forEach((b) => b.classList.toggle("on", Number(b.dataset.index) === x.i));
+      this.title.replaceChildren(...traceTitle(this.trace));
+      this.section.dataset.spec = this.trace.spec;
+      this.slider.max = this.steps.length - 1;
+      const loop = isLasso(this.trace) ? this.trace.loop_start : null;
+      this.buttons.loop.disabled = loop === null;
+      this.strip.replaceChildren(...this.steps.map((s, k) => {
+        const inLoop = loop !== null && s.kind === "tick" && s.index >= loop;
+        const c = el("span", { class: "cell" + (inLoop ? " loop" : "") + (s.kind === "end" ? " end" : ""), title: s.kind === "end" ? "end" : `tick ${s.index}` });
+        c.addEventListener("click", () => { this.stop(); this.show(k); });
+        return c;
+      }));
+      this.show(0);
+    }
+
+    show(k) {
+      this.k = Math.max(0, Math.min(this.steps.length - 1, k));
+      const step = this.steps[this.k], trace = this.trace;
+      this.slider.value = this.k;
+      this.label.textContent = stepLabel(trace, step);
+      this.strip.querySelectorAll(".cur").forEach((c) => c.classList.remove("cur"));
+      if (this.strip.children[this.k]) this.strip.children[this.k].classList.add("cur");
+      paintTree(this.tree, step);
+      document.body.dataset.step = String(this.k);
+      document.body.dataset.stepKind = step.kind;
+      const views = (DATA.views || []).filter((v) => v.kind === "grid").map((v) => gridView(v, trace, this.steps, this.k));
+      const choices = step.tick ? Object.entries(step.tick.choices) : step.kind === "end" ? Object.entries(trace.final_choices || {}) : [];
+      this.side.replaceChildren(...views,
+        el("h3", {}, "Variables"), varsTable(trace, step),
+        el("h3", {}, step.kind === "end" ? "Choices in the final state" : "Choices of the tick"), kvTable("choices", choices, "no choice"),
+        el("h3", {}, "Monitor steps"), monitorTable(step),
+        el("h3", {}, "Nodes that ran"), tickLog(this.tree, step),
+        el("h3", {}, "Selected node"), nodeInfo(this.tree, this.picked));
+    }
+
+    pick(id) {
+      const parts = this.tree.parts;
+      if (this.picked && parts[this.picked]) parts[this.picked].g.classList.remove("picked");
+      this.picked = id;
+      if (parts[id]) parts[id].g.classList.add("picked");
+      this.side.querySelector("#node-info").replaceWith(nodeInfo(this.tree, id));
+    }
+
+    advance() {
+      const last = this.trace.ticks.length - 1;
+      if (isLasso(this.trace) && this.k >= last) return this.show(this.trace.loop_start);  // the run goes on there
+      if (!isLasso(this.trace) && this.k >= this.steps.length - 1) return this.stop();
+      this.show(this.k + 1);
+    }
+
+    stop() {
+      if (this.timer) clearInterval(this.timer);
+      this.timer = null;
+      this.buttons.play.textContent = "\u25b6 play";
+      this.buttons.loop.classList.remove("on");
+    }
+
+    togglePlay() {
+      if (this.timer && !this.loopOnly) this.stop();
+      else this.play(false);
+    }
+
+    play(loopOnly) {
+      const wasLoop = this.loopOnly && this.timer;
+      this.stop();
+      if (loopOnly && wasLoop) return;  // the loop button toggles
+      this.loopOnly = loopOnly;
+      if (loopOnly) {
+        this.buttons.loop.classList.add("on");
+        if (this.k < this.trace.loop_start) this.show(this.trace.loop_start);
+      } else {
+        this.buttons.play.textContent = "\u25ae\u25ae pause";
+        if (!isLasso(this.trace) && this.k >= this.steps.length - 1) this.show(0);
+      }
+      this.timer = setInterval(() => this.advance(), 700);
+    }
+
+    onKey(ev) {
+      const t = ev.target;
+      if (ev.altKey || ev.ctrlKey || ev.metaKey || (t.tagName === "INPUT" && t.type !== "range" && t.type !== "checkbox")) return;
+      const lasso = isLasso(this.trace);
+      const keys = {
+        ArrowRight: () => { this.stop(); this.advance(); }, ArrowLeft: () => { this.stop(); this.show(this.k - 1); },
+        Home: () => { this.stop(); this.show(0); }, End: () => { this.stop(); this.show(this.steps.length - 1); },
+        " ": () => this.togglePlay(), l: () => lasso && this.play(true), L: () => lasso && this.play(true),
+      };
+      if (keys[ev.key]) { ev.preventDefault(); keys[ev.key](); }
+    }
+  }
+
   function viewer(root) {
     const traces = (DATA.results || []).map((r, i) => ({ r, i })).filter((x) => x.r.trace);
     if (!traces.length) {
       root.appendChild(el("section", { id: "viewer" }, el("h2", {}, "Counterexamples"), el("p", { class: "empty" }, "none: no spec is violated")));
       return () => {};
     }
-    const section = el("section", { id: "viewer" }, el("h2", {}, "Counterexample"));
-    const tabs = el("nav", { class: "tabs" }, traces.length > 1 ? traces.map((x) => el("button", { type: "button", class: "tab", "data-index": x.i }, x.r.spec)) : null);
-    const title = el("p", { class: "trace-title" });
-    const slider = el("input", { type: "range", id: "tick-slider", min: 0, max: 0, value: 0, "aria-label": "tick" });
-    const label = el("span", { id: "tick-label" });
-    const btn = (id, text, tip) => el("button", { type: "button", id, title: tip }, text);
-    const bFirst = btn("first", "|\u25c0", "first tick (Home)"), bPrev = btn("prev", "\u25c0", "previous tick (\u2190)");
-    const bPlay = btn("play", "\u25b6 play", "play the run (space)"), bNext = btn("next", "\u25b6", "next tick (\u2192)");
-    const bLast = btn("last", "\u25b6|", "last step (End)"), bLoop = btn("play-loop", "\u21ba play loop", "play the lasso's loop forever (L)");
-    const strip = el("div", { id: "strip", "aria-hidden": "true" });
-    const treePane = el("div", { class: "pane tree-pane" });
-    const side = el("div", { class: "pane side" });
-    const fit = el("label", { class: "fit" }, el("input", { type: "checkbox", id: "fit-tree" }), " fit tree to pane");
-    section.append(tabs, title,
-      el("div", { class: "controls" }, bFirst, bPrev, bPlay, bNext, bLast, bLoop, slider, label),
-      strip, el("div", { class: "panes" }, el("div", { class: "tree-col" }, fit, treePane), side));
-    root.appendChild(section);
-
-    const state = { trace: null, steps: [], k: 0, tree: null, picked: null, timer: null, loopOnly: false, index: -1 };
-    const pick = (id) => {
-      if (state.picked && state.tree.parts[state.picked]) state.tree.parts[state.picked].g.classList.remove("picked");
-      state.picked = id;
-      if (state.tree.parts[id]) state.tree.parts[id].g.classList.add("picked");
-      side.querySelector("#node-info").replaceWith(nodeInfo(state.tree, id));
-    };
-    state.tree = treeSvg(pick);
-    treePane.appendChild(state.tree.svg);
-    if (DATA.tree.partial) treePane.appendChild(el("p", { class: "note" }, "The model file was not found: the tree shows only the nodes that ran."));
-    fit.firstChild.addEventListener("change", (ev) => treePane.classList.toggle("fitted", ev.target.checked));
-
-    function show(k) {
-      const steps = state.steps;
-      state.k = Math.max(0, Math.min(steps.length - 1, k));
-      const step = steps[state.k], trace = state.trace;
-      slider.value = state.k;
-      const loop = isLasso(trace) ? trace.loop_start : null;
-      label.textContent = step.kind === "end" ? `end: the final state (after tick ${step.index - 1})`
-        : `tick ${step.index} of ${trace.ticks.length - 1}` + (loop !== null && step.index >= loop ? `  \u21ba in the loop (ticks ${loop}..${trace.ticks.length - 1})` : "")
-          + (loop !== null && step.index === trace.ticks.length - 1 ? `, then back to tick ${loop}` : "");
-      strip.querySelectorAll(".cur").forEach((c) => c.classList.remove("cur"));
-      if (strip.children[state.k]) strip.children[state.k].classList.add("cur");
-      paintTree(state.tree, step);
-      document.body.dataset.step = String(state.k);
-      document.body.dataset.stepKind = step.kind;
-      const parts = [];
-      for (const view of DATA.views || []) if (view.kind === "grid") parts.push(gridView(view, trace, steps, state.k));
-      const choices = step.tick ? Object.entries(step.tick.choices) : step.kind === "end" ? Object.entries(trace.final_choices || {}) : [];
-      side.replaceChildren(...parts,
-        el("h3", {}, "Variables"), varsTable(trace, step),
-        el("h3", {}, step.kind === "end" ? "Choices in the final state" : "Choices of the tick"), kvTable("choices", choices, "no choice"),
-        el("h3", {}, "Monitor steps"), monitorTable(step),
-        el("h3", {}, "Nodes that ran"), tickLog(state.tree, step),
-        el("h3", {}, "Selected node"), nodeInfo(state.tree, state.picked));
-    }
-
-    function stop() {
-      if (state.timer) clearInterval(state.timer);
-      state.timer = null;
-      bPlay.textContent = "\u25b6 play";
-      bLoop.classList.remove("on");
-    }
-    function advance() {
-      const trace = state.trace, last = trace.ticks.length - 1;
-      if (isLasso(trace) && state.k >= last) return show(trace.loop_start);
-      if (!isLasso(trace) && state.k >= state.steps.length - 1) return stop();
-      show(state.k + 1);
-    }
-    function play(loopOnly) {
-      const wasLoop = state.loopOnly && state.timer;
-      stop();
-      if (loopOnly && wasLoop) return;
-      state.loopOnly = loopOnly;
-      if (loopOnly) { bLoop.classList.add("on"); if (state.k < state.trace.loop_start) show(state.trace.loop_start); }
-      else { bPlay.textContent = "\u25ae\u25ae pause"; if (!isLasso(state.trace) && state.k >= state.steps.length - 1) show(0); }
-      state.timer = setInterval(advance, 700);
-    }
-    bFirst.onclick = () => { stop(); show(0); };
-    bPrev.onclick = () => { stop(); show(state.k - 1); };
-    bNext.onclick = () => { stop(); advance(); };
-    bLast.onclick = () => { stop(); show(state.steps.length - 1); };
-    bPlay.onclick = () => (state.timer && !state.loopOnly ? stop() : play(false));
-    bLoop.onclick = () => play(true);
-    slider.addEventListener("input", () => { stop(); show(Number(slider.value)); });
-    document.addEventListener("keydown", (ev) => {
-      if (ev.altKey || ev.ctrlKey || ev.metaKey || (ev.target.tagName === "INPUT" && ev.target.type !== "range" && ev.target.type !== "checkbox")) return;
-      const keys = { ArrowRight: () => { stop(); advance(); }, ArrowLeft: () => { stop(); show(state.k - 1); },
-        Home: () => { stop(); show(0); }, End: () => { stop(); show(state.steps.length - 1); },
-        " ": () => bPlay.onclick(), l: () => isLasso(state.trace) && play(true), L: () => isLasso(state.trace) && play(true) };
-      if (keys[ev.key]) { ev.preventDefault(); keys[ev.key](); }
-    });
-
-    return function select(index) {
-      const x = traces.find((t) => t.i === index) || traces[0];
-      stop();
-      state.index = x.i;
-      state.trace = x.r.trace;
-      state.steps = stepsOf(state.trace);
-      tabs.querySelectorAll(".tab").forEach((b) => b.classList.toggle("on", Number(b.dataset.index) === x.i));
-      const t = state.trace, loop = isLasso(t) ? t.loop_start : null;
-      title.replaceChildren(el("strong", {}, `spec ${t.spec}`), ` (${t.kind}) `, el("span", { class: "verdict-violated verdict" }, String(t.verdict).toUpperCase()),
-        `  counterexample of ${plural(t.ticks.length, "tick")}, ` + (loop !== null ? `lasso: ticks ${loop}..${t.ticks.length - 1} repeat forever` : "finite path"),
-        t.without_monitors && t.without_monitors.length ? `  [without monitor ${t.without_monitors.join(", ")}]` : "",
-        t.confirmed ? el("small", {}, "  confirmed: the interpreter replayed every tick to the same states") : "",
-        t.note ? el("small", {}, "  " + t.note) : "");
-      section.dataset.spec = t.spec;
-      slider.max = state.steps.length - 1;
-      bLoop.disabled = loop === null;
-      strip.replaceChildren(...state.steps.map((s, k) => {
-        const c = el("span", { class: "cell" + (loop !== null && s.kind === "tick" && s.index >= loop ? " loop" : "") + (s.kind === "end" ? " end" : ""), title: s.kind === "end" ? "end" : `tick ${s.index}` });
-        c.addEventListener("click", () => { stop(); show(k); });
-        return c;
-      }));
-      show(0);
-    };
+    const v = new Viewer(root, traces);
+    return (index) => v.select(index);
   }
 
   function main() {
