@@ -251,10 +251,14 @@ def test_hostile_strings_in_the_model_are_shown_not_run(browser, tmp_path):
 
 
 def test_a_run_where_every_spec_holds_has_no_viewer(browser, tmp_path):
-    page = tmp_path / "ok.html"
-    assert main(["check", str(MEMORY), "-q", "--spec", "first_tick_runs", "--html", str(page)]) == 0
+    page, js = tmp_path / "ok.html", tmp_path / "ok.json"
+    assert main(["check", str(MEMORY), "-q", "--spec", "first_tick_runs", "--spec", "memory_resumes",
+                 "--html", str(page), "--json", str(js)]) == 0
+    report = json.loads(js.read_text())
     open_page(browser, page)
     rows = browser.execute_script(
-        "return [...document.querySelectorAll('#specs tbody tr')].map(r => [r.dataset.spec, r.querySelector('.verdict').textContent])")
-    assert rows == [["first_tick_runs", "holds"]]
+        "return [...document.querySelectorAll('#specs tbody tr')].map(r => [...r.cells].map(c => c.textContent))")
+    engine = f"{report['engine']['name']} {report['engine']['version']}"
+    assert rows == [[r["spec"], r["kind"], r["verdict"], engine, r["method"], f"{r['seconds']:.2f}", "\u2014", r["message"]]
+                    for r in report["results"]]
     assert browser.execute_script("return document.querySelector('#viewer .empty').textContent") == "none: no spec is violated"

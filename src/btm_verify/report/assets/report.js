@@ -59,20 +59,21 @@
   }
 
   function specTable(select) {
+    const engine = [DATA.engine && DATA.engine.name, DATA.engine && DATA.engine.version].filter(Boolean).join(" ");
     const rows = (DATA.results || []).map((r, i) => {
       const t = r.trace;
       const cex = t ? `${plural(t.ticks.length, "tick")}${t.loop_start !== null && t.loop_start !== undefined ? ", lasso" : ""}${t.confirmed ? ", confirmed" : ""}` : "\u2014";
       const verdict = r.verdict === "unknown" && r.bound ? `unknown (no counterexample \u2264 ${r.bound})` : r.verdict;
       const tr = el("tr", { class: `verdict-${r.verdict}`, "data-spec": r.spec },
         el("td", {}, srcLink(r.spec, (DATA.spec_lines || {})[r.spec], "spec-name")),
-        el("td", {}, r.kind), el("td", { class: "verdict" }, verdict), el("td", {}, r.method),
+        el("td", {}, r.kind), el("td", { class: "verdict" }, verdict), el("td", {}, engine), el("td", {}, r.method),
         el("td", { class: "num" }, typeof r.seconds === "number" ? r.seconds.toFixed(2) : fmt(r.seconds)),
         el("td", {}, t ? el("button", { type: "button", class: "show-trace", "data-index": i }, cex) : cex),
         el("td", { class: "message" }, r.verdict === "violated" ? "" : r.message || ""));
       return tr;
     });
     const table = el("table", { id: "specs", class: "grid-table" },
-      el("thead", {}, el("tr", {}, ["spec", "kind", "verdict", "method", "seconds", "counterexample", "message"].map((h) => el("th", {}, h)))),
+      el("thead", {}, el("tr", {}, ["spec", "kind", "verdict", "engine", "method", "seconds", "counterexample", "message"].map((h) => el("th", {}, h)))),
       el("tbody", {}, rows));
     table.addEventListener("click", (ev) => {
       const b = ev.target.closest("button.show-trace");
