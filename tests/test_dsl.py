@@ -106,7 +106,7 @@ def test_constant_folding_and_intervals():
     body = model.node("a").body
     assert body[0].expr.type == m.IntType(-4, 3)
     assert body[1].expr.type == m.IntType(-2, 0)
-    assert body[2].expr.type == m.IntType(0, 3)
+    assert body[2].expr.type == m.IntType(0, 1)  # y is -2..0 after the assignment before (narrowing.py)
 
 
 def test_sets_with_ranges_and_named_sets():

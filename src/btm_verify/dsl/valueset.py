@@ -14,7 +14,6 @@ Boxes of at most `SMALL` values are stored as points.
 """
 from __future__ import annotations
 
-import itertools
 from collections.abc import Set
 from dataclasses import dataclass
 from typing import Iterable, Iterator
@@ -117,7 +116,14 @@ def box_contains(box: tuple, t: tuple) -> bool:
 
 
 def box_values(box: tuple) -> Iterator[tuple]:
-    return itertools.product(*box)
+    """The tuples of a box, lazily (itertools.product would first copy every
+    column, a billion-value span included)."""
+    if not box:
+        yield ()
+        return
+    for v in box[0]:
+        for rest in box_values(box[1:]):
+            yield (v,) + rest
 
 
 class ValueSet(Set):

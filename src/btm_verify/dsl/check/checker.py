@@ -10,6 +10,7 @@ from .common import Ctx, _err
 from .conditionals import Conditionals
 from .exprs import Expressions
 from .formulas import Formulas
+from .narrowing import Narrowing
 from .scopes import Scopes
 from .sets import Sets
 from .statements import Statements
@@ -17,7 +18,7 @@ from .tables import Tables
 from .tree import Tree
 
 
-class Checker(Scopes, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree):
+class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree):
     """One checker run over one `ModelAst`; the parts are mixins sharing the
     state that `Scopes.__init__` sets up."""
 
@@ -93,7 +94,7 @@ class Checker(Scopes, Sets, Expressions, Conditionals, Tables, Formulas, Stateme
         root = self._tree(trees[0], parts["subtree"])
         environment = ()
         if updates:
-            environment = self._stmts(updates[0].body, "environment", Ctx("the environment update"), [0])
+            environment = self._body(updates[0].body, "environment", Ctx("the environment update"))
         prerequisite = None
         if prereqs:
             prerequisite = self._bool(prereqs[0].expr, Ctx("the prerequisite"))

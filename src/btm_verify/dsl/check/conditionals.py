@@ -29,8 +29,10 @@ class Conditionals:
 
     def _e_IteE(self, ast, ctx):
         c = self._bool(ast.cond, ctx)
-        t = self._expr(ast.then, ctx)
-        e = self._expr(ast.other, ctx)
+        with self._assuming([(c, True)]):
+            t = self._expr(ast.then, ctx)
+        with self._assuming([(c, False)]):
+            e = self._expr(ast.other, ctx)
         return self._ite(c, t, e, ast.loc, "if-then-else")
 
     def _e_CaseE(self, ast, ctx):
@@ -51,9 +53,11 @@ class Conditionals:
                 arm = self._case_values(items, subject)
                 covered = covered.union(arm)
                 cond = self._case_cond(subject, arm, loc)
-            arms.append((cond, self._expr(value_ast, ctx), loc))
+            with self._assuming([(a[0], False) for a in arms] + [(cond, True)]):
+                arms.append((cond, self._expr(value_ast, ctx), loc))
         if ast.other is not None:
-            acc = self._expr(ast.other, ctx)
+            with self._assuming([(a[0], False) for a in arms]):
+                acc = self._expr(ast.other, ctx)
         else:
             exhaustive = subject is not None and not isinstance(subject.type, m.TupleType) and \
                 len(covered.meet_box((type_column(subject.type),))) == len(type_column(subject.type))

@@ -142,9 +142,9 @@ class Expressions:
             e = self._expr(a, ctx)
             if not self._compatible(e.type, pt):
                 raise _err(f"argument {i + 1} of table '{f}' is {_tname(e.type)}, expected {pt}", a.loc)
-            if isinstance(pt, m.IntType) and table.default is None and not (
-                    pt.lo <= e.type.lo and e.type.hi <= pt.hi):
-                raise _err(f"argument {i + 1} of table '{f}' ranges over {e.type.lo}..{e.type.hi}, "
+            lo, hi = self._interval(e) if isinstance(e.type, m.IntType) else (None, None)
+            if isinstance(pt, m.IntType) and table.default is None and not (pt.lo <= lo and hi <= pt.hi):
+                raise _err(f"argument {i + 1} of table '{f}' ranges over {lo}..{hi}, "
                            f"outside the parameter's domain {pt}", a.loc,
                            "give the table an `else` value or clamp the argument")
             es.append(e)
@@ -196,7 +196,7 @@ class Expressions:
         if isinstance(e, m.Lit):
             v = apply_unary(op, e.value)
             return m.Lit(v, m.IntType(v, v), loc)
-        return m.Unary(op, e, m.IntType(*intervals.UNARY[op]((e.type.lo, e.type.hi))), loc)
+        return m.Unary(op, e, m.IntType(*intervals.UNARY[op](self._interval(e))), loc)
 
     def _e_PathE(self, ast, ctx):
         raise _err("CTL path quantifier outside a `ctl` spec", ast.loc,
@@ -228,12 +228,13 @@ class Expressions:
             if isinstance(a, m.Lit) and isinstance(b, m.Lit):
                 return m.Lit(bool(apply_binary(op, a.value, b.value)), m.BOOL, loc)
             return m.Binary(op, a, b, m.BOOL, loc)
-        s, t = a.type, b.type
-        if op in ("div", "mod") and intervals.contains_zero((t.lo, t.hi)):
-            what = "the divisor is 0" if t.lo == t.hi == 0 else f"the divisor ranges over {t}, which contains 0"
+        s, t = self._interval(a), self._interval(b)
+        if op in ("div", "mod") and intervals.contains_zero(t):
+            what = "the divisor is 0" if t == (0, 0) else \
+                f"the divisor ranges over {t[0]}..{t[1]}, which contains 0"
             raise _err(f"division by zero possible in '{op}': {what}", loc,
                        "make sure the divisor cannot be 0, e.g. max(d, 1)")
         if isinstance(a, m.Lit) and isinstance(b, m.Lit):
             v = apply_binary(op, a.value, b.value)
             return m.Lit(v, m.IntType(v, v), loc)
-        return m.Binary(op, a, b, m.IntType(*intervals.binary(op, (s.lo, s.hi), (t.lo, t.hi))), loc)
+        return m.Binary(op, a, b, m.IntType(*intervals.binary(op, s, t)), loc)

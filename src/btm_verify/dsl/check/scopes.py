@@ -40,6 +40,7 @@ class Scopes:
         self.leaf_cache: dict = {}
         self.node_ids: dict = {}  # name -> list of ids (expansion order)
         self.all_ids: set = set()
+        self.narrow: dict = {}  # variable -> interval proven here (narrowing.py)
 
     def _declare(self, name, kind, decl, loc):
         if name in reserved_words():

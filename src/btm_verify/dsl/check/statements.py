@@ -20,11 +20,13 @@ class Statements:
                 var = self._target(s.var, s.loc)
                 e = self._expr_for(s.expr, ctx, var.type)
                 self._assignable(e, var, s.expr.loc)
+                self._assigned_interval(s.var, e)
                 out.append(m.Assign(sid, s.var, e, s.loc))
             elif isinstance(s, P.SChoose):
                 var = self._target(s.var, s.loc)
                 vals = domain_values(var.type) if s.values is None else self._choices(
                     s.values, var.type, f"`{s.var} := any`")
+                self._forget([s.var])
                 out.append(m.Choose(sid, s.var, vals, f"{owner}.{s.var}#{counter[0]}", s.loc))
             elif isinstance(s, P.SMonitor):
                 var = self._target(s.var, s.loc)
@@ -42,8 +44,13 @@ class Statements:
                 out.append(m.MonitorStmt(sid, s.var, s.monitor, s.mode, s.policy or "no_reset", s.loc))
             elif isinstance(s, P.SIf):
                 c = self._bool(s.cond, ctx)
-                then = self._stmts(s.then, owner, ctx, counter)
-                other = self._stmts(s.other, owner, ctx, counter)
+                with self._assuming([(c, True)]) as possible:
+                    then = self._stmts(s.then, owner, ctx, counter)
+                    then_end = self.narrow if possible else None
+                with self._assuming([(c, False)]) as possible:
+                    other = self._stmts(s.other, owner, ctx, counter)
+                    other_end = self.narrow if possible else None
+                self._after_branches(then_end, other_end)
                 out.append(m.If(sid, c, then, other, s.loc))
             elif isinstance(s, P.SReturn):
                 e = self._expr(s.expr, ctx)
@@ -52,6 +59,15 @@ class Statements:
                                s.expr.loc, "e.g. `return if ok then success else failure`")
                 out.append(m.Return(sid, e, s.loc))
         return tuple(out)
+
+    def _body(self, body, owner, ctx) -> tuple:
+        """A whole statement list (an action's, the environment update's): it
+        starts with nothing known about the variables' stages."""
+        saved, self.narrow = self.narrow, {}
+        try:
+            return self._stmts(body, owner, ctx, [0])
+        finally:
+            self.narrow = saved
 
     def _target(self, name, loc) -> m.Variable:
         var = self.variables.get(name)
@@ -73,8 +89,9 @@ class Statements:
                 if not _in_domain(e.value, t):
                     raise _err(f"the constant {e.value} is outside the domain {t} of '{var.name}'", loc,
                                f"use a value in {t}")
-            elif e.type.lo < t.lo or e.type.hi > t.hi:
-                raise _err(f"the value can range over {e.type.lo}..{e.type.hi}, which leaves the "
+            elif self._interval(e)[0] < t.lo or self._interval(e)[1] > t.hi:
+                lo, hi = self._interval(e)
+                raise _err(f"the value can range over {lo}..{hi}, which leaves the "
                            f"domain {t} of '{var.name}'", loc,
                            f"use clamp(…, {t.lo}, {t.hi}) or widen the domain")
 

@@ -122,8 +122,22 @@ class Tree:
             check_size(n + 1, t.arg.loc, f"the counter of {t.kind} {n} (0..{n})")
             cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[t.kind]
             return cls(nid, t.name, child, n, t.loc)
+        if t.kind == "eternal_guard":
+            return m.EternalGuard(nid, t.name, child, self._guard(t.arg), t.arg.name, t.loc)
         policy = _ONE_SHOT_POLICY[t.arg]
         return m.OneShot(nid, t.name, child, t.loc, policy)
+
+    def _guard(self, ref) -> m.Expr:
+        """The condition of `eternal_guard NAME`: NAME must be a check or env_check."""
+        d = self.decls.get(ref.name)
+        if d is None:
+            raise self._undefined(ref.name, ref.loc, "check",
+                                  pool=[k for k, v in self.decls.items() if v[0] in ("check", "env_check")])
+        if d[0] not in ("check", "env_check"):
+            article = "an" if d[0][0] in "aeiou" else "a"
+            raise _err(f"'{ref.name}' is {article} {d[0]}, not a check", ref.loc,
+                       "eternal_guard takes a check or env_check: `eternal_guard CHECK child`")
+        return self._leaf_check(d[1])
 
     def _leaf_check(self, d: P.CheckDecl) -> m.Expr:
         if d.name not in self.leaf_cache:
@@ -133,7 +147,7 @@ class Tree:
 
     def _leaf_action(self, d: P.ActionDecl) -> tuple:
         if d.name not in self.leaf_cache:
-            self.leaf_cache[d.name] = self._stmts(d.body, d.name, Ctx(f"action '{d.name}'"), [0])
+            self.leaf_cache[d.name] = self._body(d.body, d.name, Ctx(f"action '{d.name}'"))
         return self.leaf_cache[d.name]
 
 
