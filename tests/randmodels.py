@@ -483,7 +483,7 @@ class _Gen:
         if depth >= self.max_depth or (depth > 0 and r.random() < 0.35) or self.n_nodes > 12:
             return self.leaf()
         kinds = ["sequence", "selector", "parallel", "inverter", "force", "repeat", "one_shot",
-                 "sequence", "selector", "retry", "timeout"]
+                 "sequence", "selector", "retry", "timeout", "eternal_guard"]
         kind = r.choice(kinds[:3] if depth == 0 else kinds)
         nid = self.new_id(kind)
         if kind in ("sequence", "selector", "parallel"):
@@ -507,6 +507,8 @@ class _Gen:
         if kind in ("repeat", "retry", "timeout"):
             cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[kind]
             return cls(nid, nid, child, r.randint(1, 3))
+        if kind == "eternal_guard":
+            return m.EternalGuard(nid, nid, child, self.bool_expr(1), nid)
         return m.OneShot(nid, nid, child, None,
                          r.choice(["on_completion", "on_successful_completion", "failure_only"]))
 
@@ -636,7 +638,7 @@ ORACLE_KINDS = {
     "parallel_all": 2, "parallel_all_memory": 2, "parallel_one": 2, "parallel_one_or_all_fail": 1,
     "parallel_selected": 2, "parallel_selected_memory": 1,
     "inverter": 1, "force": 3, "repeat": 2, "retry": 2, "timeout": 2,
-    "one_shot": 1, "one_shot_success": 1, "one_shot_failure": 1,
+    "one_shot": 1, "one_shot_success": 1, "one_shot_failure": 1, "eternal_guard": 2,
 }
 # the kinds py_trees has a class for (the others are btm-verify's own)
 ORACLE_PYTREES_KINDS = frozenset(ORACLE_KINDS) - {"parallel_one_or_all_fail"}
@@ -676,14 +678,17 @@ class _OracleGen:
             e = m.Ite(binop("==", self.tvar, lit(k)), lit(values[k]), e, m.STATUS)
         return e
 
+    def condition(self, nid):
+        """A condition true in the ticks where its script says success."""
+        sc = self.script(("success", "failure"))
+        self.scripts[nid] = sc
+        holds = {k for k, s in enumerate(sc) if s == "success"}
+        return m.InSet((self.tvar,), frozenset((k,) for k in holds)) if holds else lit(False)
+
     def leaf(self):
         if self.r.random() < 0.25:
             nid = self.new_id("c")
-            sc = self.script(("success", "failure"))
-            self.scripts[nid] = sc
-            holds = {k for k, s in enumerate(sc) if s == "success"}
-            cond = m.InSet((self.tvar,), frozenset((k,) for k in holds)) if holds else lit(False)
-            return m.Check(nid, nid, cond, True)
+            return m.Check(nid, nid, self.condition(nid), True)
         nid = self.new_id("a")
         sc = self.script(STATUSES)
         self.scripts[nid] = sc
@@ -738,6 +743,8 @@ def oracle_node(kind, nid, g: _OracleGen, depth):
         policy = {"one_shot": "on_completion", "one_shot_success": "on_successful_completion",
                   "one_shot_failure": "failure_only"}[kind]
         return m.OneShot(nid, nid, child, None, policy)
+    if kind == "eternal_guard":
+        return m.EternalGuard(nid, nid, child, g.condition(nid), nid)
     raise ValueError(f"unknown oracle kind {kind!r}")
 
 

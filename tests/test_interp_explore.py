@@ -109,7 +109,7 @@ def test_generator_is_deterministic_and_varied():
         depth = _depth(case.model.root)
         assert depth <= 3
     assert kinds == {"Check", "Action", "Sequence", "Selector", "Parallel", "Inverter", "Force",
-                     "Repeat", "OneShot", "Retry", "Timeout"}
+                     "Repeat", "OneShot", "Retry", "Timeout", "EternalGuard"}
     assert memory == {"Sequence", "Selector", "Parallel"}
     assert stmts == {"Assign", "Choose", "If", "Return", "MonitorStmt"}
     assert monitors > 20

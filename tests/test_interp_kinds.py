@@ -81,6 +81,20 @@ def test_success_on_selected_waits_for_the_named_children_only():
     assert statuses(rs, "parallel1") == ["running", "success"]
 
 
+def test_eternal_guard_checks_every_tick_and_stops_the_child():
+    text = """
+    blackboard { n: 0..9 = 0 }
+    check ok = n < 2
+    action a { n := min(n + 1, 9); return running }
+    tree eternal_guard ok sequence memory s { a }
+    """
+    model, rs = run(text, 4)
+    assert isinstance(model.root, m.EternalGuard) and model.root.guard == "ok"
+    assert statuses(rs, "eternal_guard1") == ["running", "running", "failure", "failure"]
+    assert statuses(rs, "a") == ["running", "running", None, None]
+    assert rs[-1].next_state["n"] == 2
+
+
 def test_with_partial_memory_is_memory():
     text = COUNTER.format(ret="running") + "tree sequence with_partial_memory { a }\n"
     model, _ = run(text, 1)
@@ -95,6 +109,8 @@ def test_with_partial_memory_is_memory():
     ("retry 0 a", (6, 12), "retry count 0 must be at least 1"),
     ("timeout 0 a", (6, 14), "timeout (ticks) 0 must be at least 1"),
     ("parallel success_on_one success_on_selected(a) { a; b }", (6, 30), "a second parallel policy"),
+    ("eternal_guard a b", (6, 20), "'a' is an action, not a check"),
+    ("eternal_guard zz b", (6, 20), "undefined check 'zz'"),
 ])
 def test_located_errors(tree, where, message):
     text = "\n".join(["blackboard { n: 0..9 = 0 }", "action a { return success }",

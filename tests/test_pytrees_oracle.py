@@ -130,6 +130,10 @@ def to_pytrees(n: m.Node, case: OracleCase, clock: Clock):
             b = py_trees.decorators.Timeout(n.name, child, duration=n.n)  # time: Clock (ticks)
         elif isinstance(n, m.OneShot):
             b = py_trees.decorators.OneShot(n.name, child, policy=ONE_SHOT[n.policy])
+        elif isinstance(n, m.EternalGuard):
+            script = case.scripts[n.id]
+            b = py_trees.decorators.EternalGuard(n.name, child,
+                                                 condition=lambda: script[clock.tick] == "success")
         else:
             raise AssertionError(f"no py_trees class for {type(n).__name__}")
     b.node_id = n.id

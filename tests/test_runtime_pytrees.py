@@ -148,7 +148,8 @@ class RandomModel:
                 return m.Check(i, i, self.bool_expr())
             i = self.nid("act")
             return m.Action(i, i, tuple(self.stmts(owner=i)))
-        kind = r.choice(["seq", "sel", "par", "inv", "force", "repeat", "oneshot", "retry", "timeout"])
+        kind = r.choice(["seq", "sel", "par", "inv", "force", "repeat", "oneshot", "retry", "timeout",
+                         "guard"])
         i = self.nid(kind)
         if kind in ("seq", "sel", "par"):
             kids = tuple(self.node(depth - 1) for _ in range(r.randint(1, 3)))
@@ -171,6 +172,8 @@ class RandomModel:
         if kind in ("repeat", "retry", "timeout"):
             cls = {"repeat": m.Repeat, "retry": m.Retry, "timeout": m.Timeout}[kind]
             return cls(i, i, child, r.randint(1, 3))
+        if kind == "guard":
+            return m.EternalGuard(i, i, child, self.bool_expr(), i)
         return m.OneShot(i, i, child, policy=r.choice(["on_completion", "on_successful_completion",
                                                        "failure_only"]))
 
@@ -201,7 +204,7 @@ def test_random_models_match_interpreter(tmp_path):
         n_checked += 1
     # the random models cover every node type, with and without memory
     assert {"Sequence", "SequenceM", "Selector", "SelectorM", "Parallel", "ParallelM", "Inverter", "Force",
-            "Repeat", "Retry", "Timeout", "OneShot", "Check", "Action"} <= kinds
+            "Repeat", "Retry", "Timeout", "OneShot", "EternalGuard", "Check", "Action"} <= kinds
 
 
 HOSTILE = ("__init__", "name", "get", "set", "register_key", "_x", "esc_name", "namespace", "id")

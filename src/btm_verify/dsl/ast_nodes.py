@@ -334,9 +334,10 @@ class TComposite(A):
 
 @dataclass
 class TDecorator(A):
-    kind: str  # inverter | force | repeat | retry | timeout | one_shot | not
+    kind: str  # inverter | force | repeat | retry | timeout | one_shot | eternal_guard | not
     child: A
-    arg: Any  # force: 'failure_is_success'; repeat/retry/timeout: Num | Name; one_shot: policy word | None
+    arg: Any  # force: 'failure_is_success'; repeat/retry/timeout: Num | Name; one_shot: policy word | None;
+    # eternal_guard: Name of a check
     loc: Location
     name: Optional[str] = None
 

@@ -550,8 +550,24 @@ class Timeout(Node):
     kind = "timeout"
 
 
+@dataclass(frozen=True)
+class EternalGuard(Node):
+    """py_trees EternalGuard: `cond` (the check `guard`) is evaluated on the
+    current stages each time the guard is ticked; false: failure, the child is
+    not ticked (a running child is stopped); true: the child is ticked and its
+    status passes through. The guard itself has no memory."""
+
+    id: str
+    name: str
+    child: Node
+    cond: Expr
+    guard: str
+    loc: Location | None = field(default=None, compare=False)
+    kind = "eternal_guard"
+
+
 COMPOSITES = (Sequence, Selector, Parallel)
-DECORATORS = (Inverter, Force, Repeat, OneShot, Retry, Timeout)
+DECORATORS = (Inverter, Force, Repeat, OneShot, Retry, Timeout, EternalGuard)
 
 
 def children(node: Node) -> tuple[Node, ...]:

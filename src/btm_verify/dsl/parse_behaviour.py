@@ -100,6 +100,10 @@ class BehaviourRules:
         return self._counted("timeout", meta, ch)
 
     @v_args(meta=True)
+    def eternal_guard(self, meta, ch):
+        return TDecorator("eternal_guard", ch[1], Name(str(ch[0]), self._loc(ch[0])), self._loc(meta))
+
+    @v_args(meta=True)
     def one_shot(self, meta, ch):
         policy = str(ch[0].children[0]) if len(ch) == 2 else None
         return TDecorator("one_shot", ch[-1], policy, self._loc(meta))

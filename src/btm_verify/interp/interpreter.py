@@ -400,6 +400,10 @@ class Interpreter:
             if s in node.latches:
                 t.new_mem[node.id] = s
             return s
+        if isinstance(node, m.EternalGuard):
+            if not self._fn(node.cond)(t.values, None):
+                return FAILURE  # the child is not ticked (a running child is stopped)
+            return self._node(node.child, t, mem)
         s = self._node(node.child, t, mem)
         if isinstance(node, m.Inverter):
             return {SUCCESS: FAILURE, FAILURE: SUCCESS}.get(s, s)

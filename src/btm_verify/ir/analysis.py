@@ -113,6 +113,10 @@ def possible_statuses(root) -> dict:
                 p = c
         elif isinstance(n, M.OneShot):
             p = go(n.child)
+        elif isinstance(n, M.EternalGuard):
+            c = go(n.child)
+            cond = n.cond.value if isinstance(n.cond, M.Lit) else None
+            p = c if cond is True else frozenset([F]) if cond is False else c | {F}
         else:
             raise TypeError(n)
         poss[n.id] = p
@@ -227,6 +231,10 @@ def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
         if isinstance(n, (M.Inverter, M.Force, M.Repeat, M.Retry, M.Timeout)):
             return node(n.child, must)
         if isinstance(n, M.OneShot):
+            node(n.child, must)
+            return must
+        if isinstance(n, M.EternalGuard):  # the guard reads, then the child may not run
+            check(n.cond, must)
             node(n.child, must)
             return must
         raise TypeError(n)

@@ -14,8 +14,9 @@ every other kind is py_trees' own class: sequence/selector [memory] ->
 composites.Sequence/Selector(memory=...); parallel success_on_all [memory] /
 success_on_one / success_on_selected -> composites.Parallel with
 SuccessOnAll(synchronise=memory) / SuccessOnOne / SuccessOnSelected;
-inverter, X_is_Y, repeat, retry, one_shot -> decorators.Inverter,
-FailureIsSuccess & co., Repeat, Retry, OneShot(policy). Only two are
+inverter, X_is_Y, repeat, retry, one_shot, eternal_guard ->
+decorators.Inverter, FailureIsSuccess & co., Repeat, Retry, OneShot(policy),
+EternalGuard(condition). Only two are
 btm-verify's own: `timeout n` (ticks; py_trees' Timeout reads the clock)
 and parallel success_on_one_or_all_fail (no py_trees policy); both
 subclass py_trees' classes and stop/reset like them.
@@ -170,6 +171,9 @@ class _Gen:
             b = f"rt.TickTimeout({name}, {child}, {n.n})"
         elif isinstance(n, m.OneShot):
             b = f"{dec}.OneShot({name}, {child}, policy=rt.ONE_SHOT[{n.policy!r}])"
+        elif isinstance(n, m.EternalGuard):
+            cond = f"lambda get=ctx.get: bool({self.expr(n.cond)})"
+            b = f"{dec}.EternalGuard({name}, {child}, condition={cond})"
         else:
             raise BtmError(f"cannot build node {type(n).__name__}")
         return f"rt._tag({b}, {nid}, ctx)"

@@ -94,6 +94,10 @@ class Nodes:
             return self._timeout(n, A, env, alive, below)
         if isinstance(n, M.OneShot):
             return self._one_shot(n, A, env, below)
+        if isinstance(n, M.EternalGuard):  # false guard: failure, child not ticked
+            c = self.expr(n.cond, env)
+            env = self.node(n.child, and_(A, c), env, below)
+            return ite(c, self._st(n.child), Const(F)), env
         raise InternalError(f"unknown node {n!r}")
 
     def _seq_sel(self, n, A, env, alive, below):
