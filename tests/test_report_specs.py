@@ -100,3 +100,16 @@ def test_a_spec_file_is_an_input_never_an_output_and_part_of_the_model_hash(tmp_
     capsys.readouterr()
     assert main(["replay", str(report)]) == 2
     assert "changed since the report" in capsys.readouterr().err
+
+
+def test_replay_loads_the_model_with_the_spec_files_check_used(tmp_path, capsys):
+    import json
+
+    model = write(tmp_path, "m.bt", model_text("spec own = invariant n <= 3"))
+    specs = write(tmp_path, "extra.spec", "spec small = invariant n < 2\n")
+    report, page = tmp_path / "r.json", tmp_path / "r.html"
+    assert main(["check", str(model), "-q", "--specs", str(specs), "--json", str(report)]) == 1
+    assert json.loads(report.read_text())["spec_files"] == [str(specs)]
+    capsys.readouterr()
+    assert main(["replay", str(report), "--html", str(page)]) == 0  # same model hash: the spec file is loaded too
+    assert "tick 0" in capsys.readouterr().out and page.exists()

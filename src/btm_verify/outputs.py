@@ -44,8 +44,7 @@ def model_inputs(model) -> list[str]:
     files = [model.file]
     files += [t.source for t in model.tables.values() if getattr(t, "source", None)]
     files += [m.never_file for m in model.monitors.values() if getattr(m, "never_file", None)]
-    files += list(dict.fromkeys(s.loc.file for s in model.specs.values()  # spec files (dsl/spec_files.py)
-                                if getattr(s, "loc", None) and s.loc.file != model.file))
+    files += model.spec_files() if hasattr(model, "spec_files") else []
     return [f for f in files if f]
 
 

@@ -70,7 +70,7 @@ def _model_of(trace, report):
     if not os.path.isfile(trace.file):
         return None
     try:
-        model = load(trace.file)
+        model = load(trace.file, spec_files=report.spec_files)  # as `check` loaded it (--specs)
     except BtmError:
         return None
     if report.model_sha256 is not None and model_digest(model) != report.model_sha256:

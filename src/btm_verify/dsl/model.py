@@ -654,6 +654,10 @@ class Model:
         bodies = [n.body for n in walk(self.root) if isinstance(n, Action)] + [self.environment]
         return [s for body in bodies for s in statements(body)]
 
+    def spec_files(self) -> list:
+        """The spec files (dsl/spec_files.py) some of the specs came from, in order."""
+        return list(dict.fromkeys(s.loc.file for s in self.specs.values() if s.loc and s.loc.file != self.file))
+
     def monitors_used(self) -> list:
         """The monitors some monitor statement uses, in order of first use."""
         return list(dict.fromkeys(s.monitor for s in self.statements() if isinstance(s, MonitorStmt)))

@@ -1,7 +1,8 @@
 """The JSON report of `btm-verify check --json`, and reading it back for `replay`.
 
     {"generator": "btm-verify", "version": "0.1.0", "model": NAME, "file": PATH,
-     "model_sha256": HEX,            # of the model's files: .bt, CSV tables, never claims
+     "model_sha256": HEX,            # of the model's files: .bt, CSV tables, never claims, spec files
+     "spec_files": [PATH, ...],      # spec files the specs came from (imported or `check --specs`)
      "engine": {...}, "without_monitors": [...],
      "results": [{"spec", "kind", "verdict", "method", "seconds", "bound", "message",
                   "trace": TickTrace.to_dict() | null}, ...]}
@@ -14,7 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import BtmError, Location
@@ -48,6 +49,7 @@ def report_dict(result, file: str) -> dict:
         "model": model.name,
         "file": str(file),
         "model_sha256": model_digest(model),
+        "spec_files": model.spec_files(),
         "engine": {"name": engine.name, "version": engine.version, "path": str(engine.path)},
         "without_monitors": list(result.lowered.without_monitors),
         "results": [
@@ -71,6 +73,7 @@ class Report:
     path: str
     traces: list           # [TickTrace]
     model_sha256: str | None
+    spec_files: list = field(default_factory=list)  # to load the model with, as `check` did
 
 
 def load_report(path: str) -> Report:
@@ -100,7 +103,9 @@ def load_report(path: str) -> Report:
         if r.get("trace") is not None:
             traces.append(_trace(r["trace"], path, f"{where}.trace"))
     digest = data.get("model_sha256")
-    return Report(path, traces, digest if isinstance(digest, str) else None)
+    files = data.get("spec_files")
+    files = [f for f in files if isinstance(f, str)] if isinstance(files, list) else []
+    return Report(path, traces, digest if isinstance(digest, str) else None, files)
 
 
 def _kind(v) -> str:
