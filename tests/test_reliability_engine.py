@@ -176,3 +176,17 @@ def test_cut_trace_is_an_engine_output_error(nusmv, tmp_path, capsys, cut):
     assert "internal error" not in err and "bug in btm-verify" not in err
     assert "trace" in err or "counterexample" in err
     assert ("cut" in err or "garbled" in err) and err.count("\n") == 1
+
+
+def test_signal_while_an_engine_starts_waits_for_its_registration():
+    from btm_verify.engines import processes
+
+    seen = []
+    with pytest.raises(processes.Interrupted) as info:
+        with processes.unwind_on_signals():
+            with processes.starting():  # e.g. between Popen() and processes.started()
+                os.kill(os.getpid(), signal.SIGTERM)
+                seen.append("still starting")
+            seen.append("not reached")
+    assert seen == ["still starting"] and info.value.signum == signal.SIGTERM
+    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL  # handlers restored

@@ -305,12 +305,13 @@ _probes: dict[tuple[str, float], tuple[str, frozenset[str]]] = {}  # (path, mtim
 
 def _run_probe(path: str, timeout: float) -> tuple[str, frozenset[str]]:
     env = dict(os.environ, TERM="dumb")
-    try:
-        proc = subprocess.Popen([path, "-int"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, env=env, start_new_session=True)
-    except OSError as exc:
-        raise EngineError(f"cannot run {path}: {exc.strerror}") from None
-    processes.started(proc.pid, "probe")
+    with processes.starting():
+        try:
+            proc = subprocess.Popen([path, "-int"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                    stderr=subprocess.PIPE, env=env, start_new_session=True)
+        except OSError as exc:
+            raise EngineError(f"cannot run {path}: {exc.strerror}") from None
+        processes.started(proc.pid, "probe")
     try:
         out, err = proc.communicate(b"help\nquit\n", timeout=timeout)
     except subprocess.TimeoutExpired as exc:

@@ -77,14 +77,15 @@ def run_batch(engine, smv: Path, props: Sequence[Property], method: str = "auto"
         stdbuf = shutil.which("stdbuf")
         if stdbuf:
             argv = [stdbuf, "-oL", "-eL"] + argv
-        try:
-            proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                    stderr=subprocess.STDOUT, start_new_session=True,
-                                    env=dict(os.environ, TERM="dumb"),
-                                    preexec_fn=memory_limiter(memory_limit))
-        except OSError as exc:
-            raise EngineError(f"cannot run {engine.path}: {exc.strerror}") from None
-        processes.started(proc.pid, f"{engine.name} batch run")
+        with processes.starting():
+            try:
+                proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                        stderr=subprocess.STDOUT, start_new_session=True,
+                                        env=dict(os.environ, TERM="dumb"),
+                                        preexec_fn=memory_limiter(memory_limit))
+            except OSError as exc:
+                raise EngineError(f"cannot run {engine.path}: {exc.strerror}") from None
+            processes.started(proc.pid, f"{engine.name} batch run")
         lines: queue.Queue = queue.Queue()
         reader = threading.Thread(target=_read_lines, args=(proc.stdout, lines), daemon=True)
         reader.start()

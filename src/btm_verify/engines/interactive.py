@@ -64,15 +64,16 @@ class InteractiveSession:
             raise EngineError(f"model file {self.smv} does not exist")
         argv = self.engine.interactive_argv(self.smv)
         env = dict(os.environ, TERM="dumb")
-        try:
-            self.child = pexpect.spawn(argv[0], argv[1:], env=env, encoding="utf-8",
-                                       codec_errors="replace", dimensions=(50, 4000),
-                                       maxread=65536, searchwindowsize=4096,
-                                       echo=False, preexec_fn=memory_limiter(self.memory_limit))
-            self.child.delaybeforesend = None
-        except pexpect.ExceptionPexpect as exc:
-            raise EngineError(f"cannot run {self.engine.path}: {exc}") from None
-        processes.started(self.child.pid, f"{self.engine.name} session")  # pty: its own group
+        with processes.starting():
+            try:
+                self.child = pexpect.spawn(argv[0], argv[1:], env=env, encoding="utf-8",
+                                           codec_errors="replace", dimensions=(50, 4000),
+                                           maxread=65536, searchwindowsize=4096, echo=False,
+                                           preexec_fn=memory_limiter(self.memory_limit))
+                self.child.delaybeforesend = None
+            except pexpect.ExceptionPexpect as exc:
+                raise EngineError(f"cannot run {self.engine.path}: {exc}") from None
+            processes.started(self.child.pid, f"{self.engine.name} session")  # pty: own group
         self._expect_prompt(start_timeout(self.timeout), "starting the engine")
         self.build(self.methods)
 

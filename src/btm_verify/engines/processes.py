@@ -3,7 +3,9 @@
 Every engine process (probe, batch run, interactive session) is started in a
 process group of its own (``start_new_session``), so that a Ctrl-C typed at the
 terminal reaches btm-verify only, and btm-verify decides what to stop. The
-runners register each group here while it runs (`started` / `ended`).
+runners register each group here while it runs (`started` / `ended`), and
+start it inside `starting()`, so that no signal falls between the start and
+the registration.
 
 The command line wraps a command in `unwind_on_signals()`: SIGINT, SIGTERM and
 SIGHUP then raise :class:`Interrupted` in the main thread, so every ``finally``
@@ -27,6 +29,8 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 _live: dict[int, str] = {}  # process group id -> what runs in it
 _lock = threading.Lock()
+_deferred: list[int] = []  # > 0 entries: inside `starting()`, signals wait
+_pending: list[int] = []  # a stop signal that arrived inside `starting()`
 
 
 class Interrupted(KeyboardInterrupt):
@@ -52,6 +56,23 @@ def live() -> dict[int, str]:
     """The registered process groups (tests and `kill_all`)."""
     with _lock:
         return dict(_live)
+
+
+@contextmanager
+def starting():
+    """Start a process and register it in here: a stop signal that arrives inside
+    waits until the block is done (so the new group is registered and gets killed).
+    Signals are handled in the main thread only, so only there is anything deferred."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _deferred.append(1)
+    try:
+        yield
+    finally:
+        _deferred.pop()
+        if not _deferred and _pending:
+            raise Interrupted(_pending.pop())
 
 
 def kill_group(pgid: int) -> None:
@@ -82,6 +103,9 @@ def unwind_on_signals(signals=STOP_SIGNALS):
         if fired:
             return
         fired.append(signum)
+        if _deferred:  # a process is being started: `starting()` raises when it is registered
+            _pending.append(signum)
+            return
         raise Interrupted(signum)
 
     previous = {s: signal.signal(s, handler) for s in signals}
@@ -90,6 +114,7 @@ def unwind_on_signals(signals=STOP_SIGNALS):
     finally:
         if fired:  # the stack has unwound: kill what a `finally` could not reach
             kill_all()
+        _pending.clear()
         for s, h in previous.items():
             signal.signal(s, h)
 
