@@ -162,6 +162,11 @@ def test_drone_counterexample_statuses_changes_and_grid_match_the_json(browser, 
     for name, href in links:
         url, line = href.rsplit("#L", 1)
         assert url == DRONE.as_uri() and int(line) == nodes[name].loc.line
+    # the spec links to where it is written: the shared spec file the model imports
+    safety = load(DRONE).specs["safety"].loc
+    assert safety.file.endswith("specs/drone.spec")
+    assert browser.execute_script("return document.querySelector('#specs a.spec-name').getAttribute('href')") == \
+        f"{Path(safety.file).resolve().as_uri()}#L{safety.line}"
 
 
 def test_lasso_loop_is_marked_wraps_and_plays(browser, tmp_path):

@@ -14,8 +14,9 @@ the tick trace). Added keys:
 * ``views``: the model's views the browser can draw (so far: ``grid``), with
   plain values (variable names, ints, obstacle cells as [x, y] pairs).
 * ``source``: ``{"path", "url", "lines": {line: text}}``, the model lines
-  around each node and spec (shown next to a selected node, links use
-  ``url#L<line>``).
+  around each node (shown next to a selected node; links use ``url#L<line>``);
+* ``spec_lines``: spec name -> ``{"path", "line", "url"}``, where it is
+  written (the model, or the spec file it came from).
 """
 from __future__ import annotations
 
@@ -36,8 +37,12 @@ def _detail(node) -> str:
         parts.append("memory")
     if node.kind == "parallel":
         parts.append(node.policy)
-    if node.kind == "repeat":
+    if node.kind in ("repeat", "retry"):
         parts.append(f"{node.n} times")
+    if node.kind == "timeout":
+        parts.append(f"{node.n} ticks")
+    if node.kind == "eternal_guard":
+        parts.append(f"guard {node.guard}")
     if node.kind in ("retry", "timeout"):
         parts.append(f"{node.n} {'failures' if node.kind == 'retry' else 'ticks'}")
     if node.kind == "one_shot" and getattr(node, "policy", "on_completion") != "on_completion":
@@ -141,6 +146,13 @@ def source(path: str, wanted: set[int]) -> dict:
     return info
 
 
+def spec_place(spec) -> dict:
+    """Where a spec is written: its file (the model or a spec file), line and file URL."""
+    path = spec.loc.file
+    url = Path(path).resolve().as_uri() if path and os.path.isfile(path) else None
+    return {"path": path, "line": spec.loc.line, "url": url}
+
+
 def report_data(check_json: dict, model=None, title: str | None = None) -> dict:
     """Everything the HTML page shows (see module doc)."""
     results = check_json.get("results", [])
@@ -149,12 +161,12 @@ def report_data(check_json: dict, model=None, title: str | None = None) -> dict:
     ran = {n["id"] for t in traces for tick in t["ticks"] for n in tick["nodes"]}
     if model is not None and ran <= {n["id"] for n in tree}:
         partial = False
-        spec_lines = {name: s.loc.line for name, s in model.specs.items() if getattr(s, "loc", None)}
+        spec_lines = {name: spec_place(s) for name, s in model.specs.items() if getattr(s, "loc", None)}
     else:
         tree, partial, spec_lines = trace_tree(traces), True, {}  # no model, or not the traces' one
     drawn = layout(tree)
     drawn["partial"] = partial
-    wanted = {n["line"] for n in tree if n["line"]} | set(spec_lines.values())
+    wanted = {n["line"] for n in tree if n["line"]}
     return {
         "format": FORMAT,
         "title": title or f"btm-verify report: {check_json.get('model', '')}",

@@ -36,12 +36,15 @@
 
   /* ---------------------------------------------------------------- source links */
   const SRC = DATA.source || { lines: {} };
-  const SAFE_URL = typeof SRC.url === "string" && /^(file|https?):/i.test(SRC.url) ? SRC.url : null;
+  const SAFE_URL = typeof SRC.url === "string" && /^(file|https?):/i.test(SRC.url) ? SRC.url : null;  // the model
   function where(line) { return line ? `${SRC.path}:${line}` : SRC.path; }
-  function srcLink(text, line, cls) {
-    const attrs = { class: cls || "src", title: line ? where(line) : "" };
-    if (SAFE_URL && line) attrs.href = `${SAFE_URL}#L${line}`;
-    return el(SAFE_URL && line ? "a" : "span", attrs, text);
+  const safeUrl = (url) => (typeof url === "string" && /^(file|https?):/i.test(url) ? url : null);
+  function srcLink(text, line, cls, place) {
+    /* a link to `line` of the model, or to place = {path, line, url} (a spec in a spec file) */
+    const url = place ? safeUrl(place.url) : SAFE_URL, ln = place ? place.line : line;
+    const attrs = { class: cls || "src", title: ln ? `${place ? place.path : SRC.path}:${ln}` : "" };
+    if (url && ln) attrs.href = `${url}#L${ln}`;
+    return el(url && ln ? "a" : "span", attrs, text);
   }
 
   /* ---------------------------------------------------------------- header and spec table */
@@ -65,7 +68,7 @@
       const cex = t ? `${plural(t.ticks.length, "tick")}${t.loop_start !== null && t.loop_start !== undefined ? ", lasso" : ""}${t.confirmed ? ", confirmed" : ""}` : "\u2014";
       const verdict = r.verdict === "unknown" && r.bound ? `unknown (no counterexample \u2264 ${r.bound})` : r.verdict;
       const tr = el("tr", { class: `verdict-${r.verdict}`, "data-spec": r.spec },
-        el("td", {}, srcLink(r.spec, (DATA.spec_lines || {})[r.spec], "spec-name")),
+        el("td", {}, srcLink(r.spec, null, "spec-name", (DATA.spec_lines || {})[r.spec] || {})),
         el("td", {}, r.kind), el("td", { class: "verdict" }, verdict), el("td", {}, engine), el("td", {}, r.method),
         el("td", { class: "num" }, typeof r.seconds === "number" ? r.seconds.toFixed(2) : fmt(r.seconds)),
         el("td", {}, t ? el("button", { type: "button", class: "show-trace", "data-index": i }, cex) : cex),
