@@ -190,3 +190,14 @@ def test_signal_while_an_engine_starts_waits_for_its_registration():
             seen.append("not reached")
     assert seen == ["still starting"] and info.value.signum == signal.SIGTERM
     assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL  # handlers restored
+
+
+@pytest.mark.parametrize("interactive", [False, True], ids=["batch", "interactive"])
+def test_engine_that_crashes_at_start_is_reported_plainly(nusmv, tmp_path, capsys, interactive):
+    # answers the probe as the real NuSMV, then dies of SIGSEGV once given a model
+    fake = _script(tmp_path / "NuSMV", f'if [ "$#" = 1 ]; then exec "{nusmv.path}" "$@"; fi\n'
+                                       "echo '*** This is NuSMV 2.5.4'\nkill -SEGV $$\n")
+    argv = ["check", str(SMALL_MODEL), "--engine", str(fake), "--timeout", "20"]
+    assert main(argv + (["--interactive"] if interactive else [])) == 2
+    err = capsys.readouterr().err
+    assert "crashed with signal SIGSEGV" in err and err.count("\n") == 1
