@@ -15,14 +15,14 @@ from pathlib import Path
 
 from ..errors import BtmError
 
-# `table t(x) -> T from "file.csv"` and `monitor m = never "file.never"`
-_INCLUDE = re.compile(r'\b(?:from|never)\s+"([^"\n]+)"')
+# `table t(x) -> T from "file.csv"`, `monitor m = never "file.never"`, `import specs "f.spec"`
+_INCLUDE = re.compile(r'\b(?:from|never|import\s+[A-Za-z_]\w*)\s+"([^"\n]+)"')
 
 
 @dataclass(frozen=True)
 class ModelFiles:
-    """A model file's bytes and the relative files it includes, keyed by the
-    path the model names them with. `digest` covers all of them."""
+    """A model file's bytes and the files it includes (CSV tables, never claims,
+    spec files), keyed by the path the model names them with. `digest` covers all."""
 
     name: str                               # the .bt file's name
     data: bytes
@@ -31,6 +31,10 @@ class ModelFiles:
     @property
     def text(self) -> str:
         return self.data.decode("utf-8", "replace")
+
+    def all_text(self) -> str:
+        """The model's text and its included files' (spec names are read from it)."""
+        return "\n".join(d.decode("utf-8", "replace") for d in [self.data, *(d for _, d in self.includes)])
 
     @property
     def digest(self) -> str:

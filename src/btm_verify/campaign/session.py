@@ -36,7 +36,7 @@ def wants_campaign(args) -> bool:
 
 def check_campaign(args) -> int:
     """`check A.bt B.bt … [--spec …] [--without-monitor each|none|all|NAME …]` as a campaign."""
-    from .plan import Plan, Settings, expand
+    from .plan import Part, Plan, Settings, expand
 
     for option in ("emit_smv", "html"):
         if getattr(args, option, None):
@@ -51,8 +51,9 @@ def check_campaign(args) -> int:
         without.append(names)
     models = [Path(f) for f in [args.file, *args.more_files]]
     settings = Settings([args.engine], [args.method], args.timeout, args.bound)
-    plan = Plan("check", "check", models, args.spec or None, without or ["none"], [args.encoding],
-                settings, translator=args.translator)
+    part = Part(models, args.spec or None, without or ["none"], [args.encoding], settings,
+                translator=args.translator)
+    plan = Plan("check", "check", [part])
     return run_jobs("check", expand(plan), args)
 
 
