@@ -168,14 +168,17 @@ CUTS = {
 }
 
 
-@pytest.mark.parametrize("cut", sorted(CUTS))
+@pytest.mark.parametrize("cut", sorted(CUTS) + ["output_ends_mid_trace"])
 def test_cut_trace_is_an_engine_output_error(nusmv, tmp_path, capsys, cut):
-    fake = _script(tmp_path / "NuSMV", f"\"{nusmv.path}\" \"$@\" | awk '{CUTS[cut]}'\n")
+    awk = CUTS.get(cut, "/-> State: 1.3/ {exit} {print}")  # the last: the stream just stops
+    fake = _script(tmp_path / "NuSMV", f"\"{nusmv.path}\" \"$@\" | awk '{awk}'\n")
     assert main(["check", str(SMALL_MODEL), "--engine", str(fake), "--spec", "never_max", "-q"]) == 2
     err = capsys.readouterr().err
-    assert "internal error" not in err and "bug in btm-verify" not in err
-    assert "trace" in err or "counterexample" in err
-    assert ("cut" in err or "garbled" in err) and err.count("\n") == 1
+    assert "internal error" not in err and "bug in btm-verify" not in err and err.count("\n") == 1
+    if cut in CUTS:
+        assert ("trace" in err or "counterexample" in err) and ("cut" in err or "garbled" in err)
+    else:
+        assert "stopped" in err and "checking property never_max" in err
 
 
 def test_signal_while_an_engine_starts_waits_for_its_registration():
