@@ -87,6 +87,12 @@ def _syntax_error(exc: lark.exceptions.UnexpectedInput, where) -> BtmError:
         else:
             what = f"unexpected {str(tok)!r}"
         hint = f"expected {_expected_text(expected)}" if expected else None
+        prev = (getattr(exc, "token_history", None) or [None])[-1]
+        if tok.type != "$END" and prev is not None and getattr(prev, "end_line", None) is not None \
+                and prev.end_line < tok.line and not expected & _NAME_TOKENS:
+            # something is missing after `prev`: say so where it ends, not lines later
+            return BtmError(f"{what} (line {tok.line}) after {str(prev)!r}",
+                            where(prev.end_line, prev.end_column), hint)
         return BtmError(what, loc, hint)
     return BtmError(f"syntax error: {exc}", loc)
 
@@ -100,7 +106,8 @@ def _reserved_hint(err: BtmError, exc, text: str) -> None:
     if pos is None:
         return
     words = []
-    if tok is not None and str(tok) in reserved_words():
+    names_expected = bool(set(getattr(exc, "expected", None) or ()) & _NAME_TOKENS)
+    if tok is not None and str(tok) in reserved_words() and names_expected:
         words.append(str(tok))
     before = re.search(r"([A-Za-z_]\w*)\s*$", text[:pos])
     if before and before.group(1) in reserved_words():
@@ -112,16 +119,61 @@ def _reserved_hint(err: BtmError, exc, text: str) -> None:
             return
 
 
+_NAME_TOKENS = {"NAME", "DECLNAME", "ASSIGNNAME"}
+
+_DECLARES = re.compile(
+    r"\b(?:const|define|action|check|env_check|subtree|table|monitor|enum)\s+([A-Za-z_]\w*)"
+    r"|\b(?:blackboard|environment|enum\s+[A-Za-z_]\w*)\s*\{([^}]*)\}")
+_BLANK_OUT = re.compile(r'#[^\n]*|//[^\n]*|"[^"\n]*"')
+
+
+def _reserved_declaration(exc, text: str, where):
+    """When a parse fails at (or right after) a reserved word that the text
+    declared as a name earlier, the error belongs to that declaration:
+    `blackboard { G: 0..1 }` fails only where G is read, lines later."""
+    tok = getattr(exc, "token", None)
+    pos = getattr(tok, "start_pos", None)
+    if pos is None:
+        return None
+    words = {str(tok)}
+    before = re.search(r"([A-Za-z_]\w*)\s*$", text[:pos])
+    if before:
+        words.add(before.group(1))
+    words &= reserved_words()
+    if not words:
+        return None
+    clean = _BLANK_OUT.sub(lambda mt: " " * len(mt.group()), text[:pos])
+    for mt in _DECLARES.finditer(clean):
+        if mt.group(1) in words:
+            at, word = mt.start(1), mt.group(1)
+        elif mt.group(2) is not None:
+            inner = re.search(r"(?<![\w.])(%s)\b(?!\s*:=)" % "|".join(map(re.escape, sorted(words))),
+                              mt.group(2))
+            if inner is None:
+                continue
+            at, word = mt.start(2) + inner.start(1), inner.group(1)
+        else:
+            continue
+        line = clean.count("\n", 0, at) + 1
+        col = at - (clean.rfind("\n", 0, at) + 1) + 1
+        return BtmError(f"'{word}' is a reserved word and cannot be used as a name", where(line, col),
+                        "choose another name")
+    return None
+
+
 def _end_location(text: str, where) -> Callable:
     lines = text.split("\n")
     return where(len(lines), len(lines[-1]) + 1)
-
 
 
 def syntax_error(exc: lark.exceptions.UnexpectedInput, text: str,
                  where: Callable[[int, int], Location]) -> BtmError:
     """The BtmError for a lark parse failure of `text`; `where(line, col)`
     makes Locations. An unexpected end points at the end of the text."""
+    if isinstance(exc, lark.exceptions.UnexpectedToken):
+        declared = _reserved_declaration(exc, text, where)
+        if declared is not None:
+            return declared
     err = _syntax_error(exc, where)
     _reserved_hint(err, exc, text)
     if isinstance(exc, lark.exceptions.UnexpectedEOF) or (
