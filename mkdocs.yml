@@ -24,3 +24,4 @@ nav:
   - Drone scenario and benchmarks: drone-benchmarks.md
   # Topic pages by other helpers: one nav line each, below this comment.
   - Node semantics (py_trees): semantics.md
+  - Campaigns (the check matrix on Dask): campaigns.md

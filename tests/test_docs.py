@@ -26,3 +26,17 @@ def test_readme_is_a_front_door():
     for page in ("language", "checking-and-engines", "architecture", "python-api"):
         assert f"docs/{page}.md" in text
         assert (ROOT / "docs" / f"{page}.md").is_file()
+
+
+def test_files_named_in_the_docs_exist():
+    """A module or test the manual names (`dsl/model.py`, `tests/test_lower.py`) is really there."""
+    import re
+
+    name = re.compile(r"\b((?:src/btm_verify/)?(?:[a-z_]+/)+[a-z_0-9]+\.(?:py|lark|j2|toml|sh))\b")
+    missing = []
+    for page in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        for path in set(name.findall(page.read_text())):
+            rel = path.removeprefix("src/btm_verify/")
+            if not any((base / rel).exists() for base in (ROOT, ROOT / "src" / "btm_verify")):
+                missing.append(f"{page.name}: {path}")
+    assert missing == []
