@@ -27,7 +27,7 @@ import pexpect
 
 from ..errors import EngineError
 from . import processes
-from .base import resolve_timeout, start_timeout
+from .timeouts import resolve_timeout, start_timeout
 from .output import build_error, find_error, is_out_of_memory, make_result, memory_limiter
 from .results import Property, PropertyResult
 
