@@ -154,7 +154,8 @@ def expand(plan: Plan, read=None) -> list[Job]:
             decl = declarations(files.all_text())
             specs = decl["spec"] if part.specs is None else part.specs
             if not specs:
-                raise BtmError(f"{model_path}: the model has no spec", hint="add e.g. `spec safe = invariant …`")
+                raise BtmError("the model has no spec", Location(str(model_path), 1, 1),
+                               "add e.g. `spec safe = invariant …`")
             for without in _removals(part.without, decl["monitor"], model_path):
                 for spec in specs:
                     s = part.settings_for(spec)
