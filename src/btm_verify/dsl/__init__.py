@@ -25,6 +25,8 @@ def loads(text: str, file: str = "<string>", base_dir: str | Path | None = None,
     from .parser import parse
     from .spec_files import with_spec_files
 
+    if text.startswith("\ufeff"):  # a UTF-8 byte order mark (Windows editors write one)
+        text = text[1:]
     if base_dir is None:
         base_dir = Path(file).parent if file and not file.startswith("<") else Path.cwd()
     try:

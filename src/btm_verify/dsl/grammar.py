@@ -22,7 +22,7 @@ def op_word(tok) -> str:
 def lark_parser() -> Lark:
     """The lark parser for bt.lark; start symbols `start` (a file) and
     `formula_only` (the text of a quoted formula)."""
-    grammar = (Path(__file__).parent / "bt.lark").read_text()
+    grammar = (Path(__file__).parent / "bt.lark").read_text(encoding="utf-8")
     return Lark(grammar, parser="lalr", lexer="contextual", start=["start", "formula_only"],
                 propagate_positions=True, maybe_placeholders=False, cache=True)
 

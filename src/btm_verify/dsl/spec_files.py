@@ -30,7 +30,7 @@ def read_spec_file(path: Path, shown: str, loc: Location | None, hint: str) -> l
     from .parser import parse
 
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise BtmError(f"no such spec file: {shown}", loc, hint) from None
     except IsADirectoryError:

@@ -89,3 +89,17 @@ def domain_values(t):
 def value_column(v):
     """One value as a ValueSet column."""
     return Span(v, v) if isinstance(v, int) and not isinstance(v, bool) else frozenset({v})
+
+
+def input_file(base_dir, file: str, loc, what: str):
+    """The path of a file the model reads (`from "…"`, `never "…"`), relative
+    to the model's folder; a missing file or a folder is a located error.
+    Paths may leave the model's folder (docs/language.md, "Files a model reads")."""
+    path = base_dir / file
+    if path.is_dir():
+        raise _err(f"{what} \"{file}\" is a folder, not a file ({path})", loc,
+                   "name the file inside it")
+    if not path.is_file():
+        raise _err(f"{what} \"{file}\" not found (looked for {path})", loc,
+                   "the path is relative to the model's folder")
+    return path

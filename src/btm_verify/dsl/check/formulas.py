@@ -12,7 +12,7 @@ from ...ltl.abstraction import abstract
 from .. import ast_nodes as P
 from .. import model as m
 from ..limits import check_size
-from .common import Ctx, _err
+from .common import Ctx, _err, input_file
 
 
 def _literal(e: m.Expr) -> F.Formula:
@@ -91,10 +91,7 @@ class Formulas:
             f = self._formula(d.formula, ctx, "ltl")
             abstracted, atoms = abstract(f)
             return m.MonitorDecl(d.name, abstracted, atoms, None, d.loc)
-        path = self.base_dir / d.file
-        if not path.is_file():
-            raise _err(f"never claim file \"{d.file}\" not found (looked for {path})", d.file_loc,
-                       "the path is relative to the model's folder")
+        path = input_file(self.base_dir, d.file, d.file_loc, "never claim file")
         atoms = {}
         for pname, expr, loc in d.where:
             if pname in atoms:
@@ -105,7 +102,7 @@ class Formulas:
         from ...ltl.never_claim import parse_never_claim
 
         try:
-            text = path.read_text(encoding="utf-8")
+            text = path.read_text(encoding="utf-8-sig")
         except (OSError, UnicodeDecodeError) as exc:
             raise _err(f"cannot read never claim \"{d.file}\": {exc}", d.file_loc) from None
         try:

@@ -9,7 +9,7 @@ from .. import ast_nodes as P
 from .. import model as m
 from ..limits import check_size
 from ..valueset import Span, box_size, box_values
-from .common import _err, _fmt, _in_domain
+from .common import _err, _fmt, _in_domain, input_file
 
 
 class Tables:
@@ -92,15 +92,12 @@ class Tables:
         return s
 
     def _csv(self, d: P.TableDecl, params, result) -> dict:
-        path = (self.base_dir / d.file)
+        path = input_file(self.base_dir, d.file, d.file_loc, "table file")
         shown = str(path) if not Path(d.file).is_absolute() else d.file
-        if not path.is_file():
-            raise _err(f"table file \"{d.file}\" not found (looked for {shown})", d.file_loc,
-                       "the path is relative to the model's folder")
         types = list(params) + [result]
         rows = {}
         try:
-            text = path.read_text()
+            text = path.read_text(encoding="utf-8-sig")  # a byte order mark is not part of the header
         except (OSError, UnicodeDecodeError) as exc:
             raise _err(f"cannot read table file \"{d.file}\": {exc}", d.file_loc) from None
         lines = text.splitlines()
