@@ -292,3 +292,20 @@ def test_any_monitor_object_can_replace_a_generated_one(tmp_path):
     rec = tree.tick()
     assert rec.values[VERDICT_VAR] == "unsafe"
     assert calls == ["reset", ("test", {"a": 1}), ("step", {"a": 1}), "reset"]
+
+
+def test_hostile_names_from_a_bt_file(tmp_path):
+    """The same through the language: variables `name`, `__init__`, `get`, `ctx`,
+    `status` (names the generated code and py_trees' client use themselves)."""
+    from btm_verify.dsl import loads
+    model = loads("""
+    blackboard { name: 0..3 = 1; __init__: bool = false; get: 0..2 = 0; ctx: bool = true; status: 0..1 = 0 }
+    check ok = name < 3 and ctx
+    action bump { name := min(name + 1, 3); __init__ := not __init__; get := min(get + 1, 2); status := 1;
+                  return if get == 2 then success else running }
+    tree sequence memory { ok; retry 2 timeout 3 bump }
+    """)
+    pkg = import_built(model, {}, tmp_path)
+    compare_traces(model, {}, pkg, seed=1, ticks=4)
+    assert pkg.Tree(pkg.RandomEnvironment(0)).tick().values == {
+        "name": 2, "__init__": True, "get": 1, "ctx": True, "status": 1}
