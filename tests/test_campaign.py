@@ -145,7 +145,9 @@ without_monitor = ["none", "each"]
     capsys.readouterr()
     assert {k: j["verdict"] for k, j in got.items()} == expected
     assert {"holds", "violated"} <= set(expected.values())
-    assert junit.read_text().count("<testcase") == len(got)
+    xml = junit.read_text()
+    assert xml.count("<testcase") == len(got)
+    assert xml.count("<failure") == list(expected.values()).count("violated")
 
     # rerun: everything comes from the cache, no cluster is even started
     from btm_verify.campaign import execute
@@ -244,5 +246,6 @@ def test_check_short_form_runs_each_monitor_removed(nusmv, tmp_path, capsys):
     assert set(got) == {("never_claim", "bounded", ()), ("never_claim", "bounded", ("no_reversal",)),
                         ("counter", "bounded", ()), ("counter", "reaches_max", ()), ("counter", "never_max", ())}
     assert code == 1 and got[("counter", "never_max", ())]["verdict"] == "violated"
-    assert got[("counter", "never_max", ())]["trace"]["confirmed"] is True
+    trace = got[("counter", "never_max", ())]["trace"]
+    assert trace["confirmed"] is True and trace["file"] == str(EXAMPLES / "counter.bt")
     capsys.readouterr()

@@ -42,6 +42,8 @@ def run_campaign(jobs, cache: Cache, progress, scheduler: str | None = None,
         client = None
         if scheduler and not serial:
             client = stack.enter_context(_connect(scheduler, None))
+        if client is not None and not client.scheduler_info().get("workers"):
+            progress.note(f"waiting for a worker to join {scheduler} …")
         ids = _engine_ids(jobs, client)
         keys = {j.index: j.key(ids[j.engine], __version__) for j in jobs}
         pending = []
@@ -108,7 +110,8 @@ def _run_on_dask(client, pending, keys, campaign, cache, progress, results) -> N
         _cancel(client, futures, campaign)
         raise
     finally:
-        client.unsubscribe_topic(topic(campaign))
+        with contextlib.suppress(Exception):
+            client.unsubscribe_topic(topic(campaign))
 
 
 def _size(job) -> int:

@@ -68,6 +68,10 @@ class Progress:
             line.append(f"\n    {result.message}", style="dim")
         self._print(line)
 
+    def note(self, text: str) -> None:
+        """A line about the campaign itself (e.g. waiting for workers)."""
+        self._print(Text(text, style="dim"))
+
     def _print(self, text: Text) -> None:
         self.console.print(text, soft_wrap=True)
 

@@ -17,12 +17,13 @@ def summary_table(jobs, results) -> Table:
     """One row per job: model, monitor setting, spec, (varying options), verdict, time."""
     varying = [c for c in OPTIONAL if len({j.dimensions()[c] for j in jobs}) > 1]
     table = Table(show_edge=False, pad_edge=False)
-    for col in ["model", "monitors", "spec", *varying, "verdict", "method used", "seconds", "trace", "ran"]:
-        table.add_column(col, justify="right" if col == "seconds" else "left")
+    for col in ["model", "monitors", "spec", *varying, "verdict", "method", "seconds", "trace", "ran"]:
+        table.add_column(col, justify="right" if col == "seconds" else "left",
+                         no_wrap=col in ("model", "spec"))
     for job, res in zip(jobs, results):
         dims = job.dimensions()
         ran = "cache" if res.cached else res.worker.removeprefix("tcp://")
-        table.add_row(job.model_name, job.variant, job.spec, *[str(dims[c]) for c in varying],
+        table.add_row(job.model_name, "all" if not job.without else job.variant, job.spec, *[str(dims[c]) for c in varying],
                       Text(res.shown_verdict, style=STYLE.get(res.verdict, "")), res.method or "—",
                       f"{res.seconds:.2f}" if res.method else "—", res.where or "—", ran)
     return table
