@@ -30,7 +30,7 @@ from ...dsl import model as M
 from ...errors import InternalError
 from .. import analysis
 from ..provenance import Provenance
-from ..ts import TRUE, AuxVar, Const, Ref, TransitionSystem, VarInfo, domain, domain_size, refs, size
+from ..ts import TRUE, AuxVar, Const, IntT, Ref, TransitionSystem, VarInfo, domain, domain_size, refs, size
 from .expressions import Expressions
 from .monitors import Monitors
 from .nodes import Nodes
@@ -82,6 +82,10 @@ class _Lowerer(Symbols, Expressions, Nodes, Statements, Monitors, Specs):
             init = None
             if v.init is not None:
                 init = (self.sval(v.init),)
+            elif isinstance(v.init_choices, range) and isinstance(typ, IntT) and v.init_choices.step == 1:
+                r = v.init_choices  # an interval: the whole domain is "any value", else its values
+                whole = r and r[0] <= typ.lo and r[-1] >= typ.hi
+                init = None if whole else tuple(r)
             elif v.init_choices:
                 init = tuple(self.sval(x) for x in v.init_choices)
             if domain_size(typ) == 1:

@@ -15,8 +15,9 @@ from ...dsl import model as M
 from ...errors import BtmError, InternalError
 from ...semantics import TO_IR, ExprVisitor
 from ..provenance import Provenance
+from . import sets
 from ..ts import (
-    FALSE, TRUE, Case, Const, EnumT, IntT, Ite, Member, Op, Ref, and_, binop, eq, infer, ite, not_, or_, size,
+    FALSE, Case, Const, EnumT, IntT, Ite, Op, Ref, and_, binop, eq, infer, ite, not_, size,
 )
 
 
@@ -85,8 +86,7 @@ class Expressions(ExprVisitor):
         elems = [self.expr(x, env, spec) for x in e.elems]
         if len(e.members) > 1:
             elems = [self.share(x) for x in elems]
-        members = {tuple(self.sval(v) for v in t) for t in e.members}
-        return self.in_set(elems, members)
+        return self.in_set(elems, self._boxes(e.members))
 
     def visit_TableCall(self, e, env, spec):
         return self.table_call(e, env, spec)
@@ -115,96 +115,40 @@ class Expressions(ExprVisitor):
             hit = self.shared[x] = Ref(self.define(f"e{self.n_shared}", x, prov=Provenance("aux", detail="shared sub-expression")))
         return hit
 
-    # -- set membership -------------------------------------------------------
-    def member(self, e, values, dom=None):
-        """`e in values`, compactly (ranges for integer runs, complements)."""
-        if dom is None:
-            dom = self._dom(e)
-        vs = set(values)
-        if dom is not None:
-            vs &= set(dom)
-            if not vs:
-                return FALSE
-            if len(vs) == len(dom):
-                return TRUE
-        if isinstance(e, Const):
-            return Const(e.value in vs)
-        if dom is not None and all(isinstance(v, bool) for v in dom):
-            return e if True in vs else not_(e)
-        pos = self._member_plain(e, sorted(vs, key=sortkey), dom)
-        if dom is not None and len(dom) - len(vs) <= len(vs):
-            neg = not_(self._member_plain(e, [v for v in dom if v not in vs], dom))
-            if size(neg) < size(pos):
-                return neg
-        return pos
-
-    def _member_plain(self, e, vs, dom):
-        if len(vs) == 1:
-            return eq(e, Const(vs[0]))
-        if all(isinstance(v, int) and not isinstance(v, bool) for v in vs):
-            lo_d = min(dom) if dom else None
-            hi_d = max(dom) if dom else None
-            parts, singles = [], []
-            for run in runs(sorted(vs)):
-                if len(run) >= 3:
-                    lo, hi = run[0], run[-1]
-                    conds = []
-                    if lo_d is None or lo > lo_d:
-                        conds.append(Op("ge", (e, Const(lo))))
-                    if hi_d is None or hi < hi_d:
-                        conds.append(Op("le", (e, Const(hi))))
-                    parts.append(and_(*conds))
-                else:
-                    singles.extend(run)
-            if singles:
-                parts.append(eq(e, Const(singles[0])) if len(singles) == 1 else Member(e, tuple(singles)))
-            return or_(*parts)
-        return Member(e, tuple(vs))
-
-    def _dom(self, e):
+    # -- set membership (ir/lower/sets.py) -------------------------------------
+    def _domain(self, e):
+        """The `sets.Domain` of e's inferred type (None: not worth using)."""
         t = infer(e, self.types)
         if isinstance(t, IntT):
             if t.sparse is None and t.hi - t.lo > 100000:
                 return None
-            return list(t.values())
+            return sets.Domain(t.lo, t.hi, t.sparse)
         if isinstance(t, EnumT) and t.name == "?":
             return None
-        return list(t.values())
+        return sets.Domain(values=tuple(t.values()))
 
-    def in_set(self, elems, members: set):
-        doms = [self._dom(x) for x in elems]
-        ms = {m for m in members if all(d is None or m[i] in d for i, d in enumerate(doms))}
-        if len(elems) == 1:
-            return self.member(elems[0], {m[0] for m in ms}, doms[0])
+    def in_set(self, elems, boxes: list):
+        """``tuple(elems) in union(boxes)`` (see sets.py for boxes)."""
+        doms = [self._domain(x) for x in elems]
         orders = [list(range(len(elems)))]
         if self.opts.permute_sets and len(elems) > 1:
             orders.append(orders[0][::-1])
             if len(elems) > 3:
                 h = len(elems) // 2
                 orders.append(orders[0][h:] + orders[0][:h])
-        best = None
-        for order in orders:
-            f = self._tuple_set([elems[i] for i in order], {tuple(m[i] for i in order) for m in ms},
-                                [doms[i] for i in order])
-            if best is None or size(f) < size(best):
-                best = f
-        return best
+        return sets.set_formula(elems, boxes, doms, orders)
 
-    def _tuple_set(self, elems, ms, doms):
-        if not ms:
-            return FALSE
-        if len(elems) == 1:
-            return self.member(elems[0], {m[0] for m in ms}, doms[0])
-        rest: dict = {}
-        for m in ms:
-            rest.setdefault(m[0], set()).add(m[1:])
-        groups: dict = {}
-        for v, r in rest.items():
-            groups.setdefault(frozenset(r), []).append(v)
-        parts = []
-        for r, vs in sorted(groups.items(), key=lambda kv: sortkey(min(kv[1], key=sortkey))):
-            parts.append(and_(self.member(elems[0], vs, doms[0]), self._tuple_set(elems[1:], set(r), doms[1:])))
-        return or_(*parts)
+    def _boxes(self, members) -> list:
+        """A model set (a dsl ValueSet with `points` and `boxes`, or any set of
+        tuples) as boxes of SMV values, without enumerating its boxes."""
+        sval = self.sval
+        pts = getattr(members, "points", None)
+        if pts is None:
+            return [sets.point_box(tuple(sval(v) for v in t)) for t in members]
+        out = [sets.point_box(tuple(sval(v) for v in t)) for t in pts]
+        for b in members.boxes:
+            out.append(tuple((c.lo, c.hi) if hasattr(c, "lo") else frozenset(sval(v) for v in c) for c in b))
+        return out
 
     # -- tables ----------------------------------------------------------------
     def table_call(self, e: M.TableCall, env, spec):
@@ -230,7 +174,7 @@ class Expressions(ExprVisitor):
             groups.pop(default)
         arms = []
         for v in sorted(groups, key=lambda v: (-len(groups[v]), str(v))):
-            cond = self.in_set(list(args), groups[v])
+            cond = self.in_set(list(args), [sets.point_box(k) for k in groups[v]])
             if cond != FALSE:
                 arms.append((cond, Const(v)))
         expr = Case(tuple(arms), Const(default)) if arms else Const(default)
@@ -242,19 +186,3 @@ class Expressions(ExprVisitor):
             out = Ref(self.define(f"{e.table}_call{n}", expr, rtype, prov, comment=f"lookup {e.table}"))
         self.table_cache[key] = out
         return out
-
-
-def runs(vs):
-    """Maximal runs of consecutive integers in the sorted list vs."""
-    run = [vs[0]]
-    for v in vs[1:]:
-        if v == run[-1] + 1:
-            run.append(v)
-        else:
-            yield run
-            run = [v]
-    yield run
-
-
-def sortkey(v):
-    return (0, v, "") if isinstance(v, (int, bool)) else (1, 0, str(v))

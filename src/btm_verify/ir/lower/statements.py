@@ -59,6 +59,11 @@ class Statements:
 
     def _choice(self, s: M.Choose, node, rc):
         """The value a `choose` statement writes: a constant, or a fresh choice variable."""
+        if isinstance(s.values, range) and s.values.step == 1:  # an interval: never enumerated
+            if len(s.values) == 1:
+                return Const(s.values[0])
+            typ = IntT(s.values[0], s.values[-1])
+            return self._choice_var(s, node, rc, typ)
         vals = tuple(self.sval(v) for v in s.values)
         if len(set(vals)) == 1:
             return Const(vals[0])
@@ -67,6 +72,10 @@ class Statements:
             typ = int_type_of(vals)
         elif isinstance(typ, EnumT):
             typ = EnumT(typ.name, tuple(m for m in typ.members if m in vals))
+        return self._choice_var(s, node, rc, typ)
+
+    def _choice_var(self, s: M.Choose, node, rc, typ):
+        """A fresh choice variable of type `typ` for statement s."""
         name = self.namer.fresh(f"ch_{s.choice}")
         self.ts.choices.append(ChoiceVar(name, typ, f"choice of {s.id}"))
         self.types[name] = typ

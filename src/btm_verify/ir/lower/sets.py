@@ -1,0 +1,300 @@
+"""Set membership as compact formulas, computed on boxes (never per member).
+
+A constant set of k-tuples arrives as boxes: each box is one column per
+component, an integer column an inclusive interval ``(lo, hi)``, any other
+column a frozenset of values (a plain tuple is a box of one-value columns).
+Boxes may overlap.
+
+The formula for ``(e1, ..., ek) in S`` splits S on its first component:
+the component's line is cut into pieces (intervals between box ends, or
+single values) on which the rest of the set, the *residual*, is constant;
+pieces with the same residual are grouped and the formula is
+``OR over groups (e1 in group) & (e2, ..., ek) in residual``. Residuals are
+hash-consed into a canonical interval decision diagram (`_Diagram`): two
+residuals get one node exactly when they are the same set, so the grouping
+is that of the plain per-member algorithm while the work is proportional to
+the boxes, not to the members. ``e in values`` itself becomes range tests for
+runs of at least 3 integers, equalities or a `Member` for the rest, or the
+complement within e's domain when that is smaller.
+
+`Domain` describes what an element can take (from the IR's interval
+inference); members outside it are dropped first.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from ..ts import FALSE, TRUE, Const, Member, Op, and_, eq, not_, or_, size
+
+LEAF = 0  # the diagram node of the set holding the empty tuple
+_DENSE_DOMAIN = 100_000  # an integer domain wider than this is not used to simplify
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The values an element can take: integers lo..hi (`sparse`: exactly
+    those), or the explicit `values` (booleans, enum members)."""
+
+    lo: int | None = None
+    hi: int | None = None
+    sparse: tuple | None = None
+    values: tuple | None = None
+
+    @property
+    def is_int(self) -> bool:
+        return self.lo is not None
+
+    def size(self) -> int:
+        if self.values is not None:
+            return len(self.values)
+        return len(self.sparse) if self.sparse is not None else self.hi - self.lo + 1
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def point_box(t: tuple) -> tuple:
+    """A tuple as a box of one-value columns."""
+    return tuple((v, v) if _is_int(v) else frozenset((v,)) for v in t)
+
+
+def clip_box(box: tuple, doms: list) -> list:
+    """The part of `box` inside the element domains, as boxes whose integer
+    columns are intervals (an explicit column of integers becomes one box per
+    run; a column clipped to a sparse domain one per value). [] when empty."""
+    options = []
+    for col, d in zip(box, doms):
+        if isinstance(col, tuple):
+            ivs = [col]
+        elif col and all(_is_int(v) for v in col):
+            ivs = _normalise(list(col))[0]
+        else:
+            vs = col if d is None else frozenset(v for v in col if d.values is not None and v in d.values)
+            if not vs:
+                return []
+            options.append([vs])
+            continue
+        if d is not None:
+            ivs = _clip_intervals(ivs, d)
+        if not ivs:
+            return []
+        options.append(ivs)
+    out = [()]
+    for opts in options:  # one option per column except for split integer columns
+        out = [b + (o,) for b in out for o in opts]
+    return out
+
+
+def _clip_intervals(ivs: list, d: Domain) -> list:
+    if not d.is_int:
+        return [(v, v) for v in d.values if _is_int(v) and any(lo <= v <= hi for lo, hi in ivs)]
+    out = []
+    for lo, hi in ivs:
+        lo, hi = max(lo, d.lo), min(hi, d.hi)
+        if lo > hi:
+            continue
+        if d.sparse is not None:
+            out.extend((v, v) for v in d.sparse if lo <= v <= hi)
+        else:
+            out.append((lo, hi))
+    return out
+
+
+class _Diagram:
+    """Canonical nodes: node id -> ((piece, child id), ...) with pieces sorted;
+    an integer piece is a maximal interval (lo, hi) with one child, any other
+    piece one value."""
+
+    def __init__(self):
+        self.nodes: list = [()]  # LEAF
+        self.ids: dict = {(): LEAF}
+        self.memo: dict = {}
+
+    def build(self, boxes: list) -> int | None:
+        """The node of the union of `boxes` (all of one arity >= 0); None: empty."""
+        if not boxes:
+            return None
+        if not boxes[0]:
+            return LEAF
+        key = frozenset(boxes)
+        hit = self.memo.get(key)
+        if hit is None:
+            hit = self.memo[key] = self._build(boxes)
+        return hit
+
+    def _build(self, boxes: list) -> int:
+        ints = [b for b in boxes if isinstance(b[0], tuple)]
+        others = [b for b in boxes if not isinstance(b[0], tuple)]
+        arms = []
+        if ints:
+            arms.extend(self._int_arms(ints))
+        if others:
+            by_value: dict = {}
+            for b in others:
+                for v in b[0]:
+                    by_value.setdefault(v, []).append(b[1:])
+            for v in sorted(by_value, key=sortkey):
+                arms.append((v, self.build(by_value[v])))
+        node = tuple(arms)
+        nid = self.ids.get(node)
+        if nid is None:
+            nid = self.ids[node] = len(self.nodes)
+            self.nodes.append(node)
+        return nid
+
+    def _int_arms(self, boxes: list) -> list:
+        cuts = sorted({b[0][0] for b in boxes} | {b[0][1] + 1 for b in boxes})
+        index = {c: i for i, c in enumerate(cuts)}
+        cover: list = [[] for _ in cuts]
+        for b in boxes:
+            tail = b[1:]
+            for i in range(index[b[0][0]], index[b[0][1] + 1]):
+                cover[i].append(tail)
+        arms: list = []
+        for i in range(len(cuts) - 1):
+            if not cover[i]:
+                continue
+            lo, hi = cuts[i], cuts[i + 1] - 1
+            child = self.build(cover[i])
+            if arms and arms[-1][1] == child and arms[-1][0][1] + 1 == lo:
+                arms[-1] = ((arms[-1][0][0], hi), child)
+            else:
+                arms.append(((lo, hi), child))
+        return arms
+
+
+def set_formula(elems: list, boxes: list, doms: list, orders: list) -> object:
+    """``tuple(elems) in union(boxes)`` as an IR formula: the smallest over the
+    coordinate `orders` (lists of positions) tried; `doms[i]`: elems[i]'s Domain or None."""
+    clipped = [c for b in boxes for c in clip_box(b, doms)]
+    if not clipped:
+        return FALSE
+    best = None
+    for order in orders:
+        es = [elems[i] for i in order]
+        ds = [doms[i] for i in order]
+        dia = _Diagram()
+        root = dia.build([tuple(b[i] for i in order) for b in clipped])
+        memo: dict = {}
+        f = _formula(dia, root, 0, es, ds, memo)
+        if best is None or size(f) < size(best):
+            best = f
+    return best
+
+
+def _formula(dia: _Diagram, nid: int, level: int, es: list, ds: list, memo: dict):
+    key = (nid, level)
+    hit = memo.get(key)
+    if hit is not None:
+        return hit
+    groups: dict = {}
+    for piece, child in dia.nodes[nid]:
+        groups.setdefault(child, []).append(piece)
+    if level == len(es) - 1:
+        out = member(es[level], [p for ps in groups.values() for p in ps], ds[level])
+    else:
+        parts = []
+        for child, pieces in sorted(groups.items(), key=lambda kv: min(sortkey(_piece_min(p)) for p in kv[1])):
+            sub = _formula(dia, child, level + 1, es, ds, memo)
+            parts.append(and_(member(es[level], pieces, ds[level]), sub))
+        out = or_(*parts)
+    memo[key] = out
+    return out
+
+
+def _piece_min(p):
+    return p[0] if isinstance(p, tuple) else p
+
+
+# --------------------------------------------------------------------------- e in values
+
+
+def member(e, pieces: list, dom: Domain | None):
+    """`e in pieces` (integer intervals (lo, hi) and single values), compactly:
+    ranges for integer runs, and the complement within `dom` when smaller."""
+    ivs, vals = _normalise(pieces)
+    n = sum(hi - lo + 1 for lo, hi in ivs) + len(vals)
+    if dom is not None:
+        if dom.size() == n:
+            return TRUE
+    if n == 0:
+        return FALSE
+    if isinstance(e, Const):
+        v = e.value
+        return Const(v in vals or (_is_int(v) and any(lo <= v <= hi for lo, hi in ivs)))
+    if dom is not None and dom.values is not None and all(isinstance(v, bool) for v in dom.values):
+        return e if True in vals else not_(e)
+    pos = _member_plain(e, ivs, sorted(vals, key=sortkey), dom)
+    if dom is not None and dom.size() - n <= n:
+        civs, cvals = _complement(ivs, vals, dom)
+        neg = not_(_member_plain(e, _normalise(civs)[0], cvals, dom))
+        if size(neg) < size(pos):
+            return neg
+    return pos
+
+
+def _normalise(pieces):
+    """(merged sorted integer intervals, set of other values); pieces are already
+    clipped to the domain, so every value counts."""
+    ivs = sorted(p for p in pieces if isinstance(p, tuple))
+    vals = {p for p in pieces if not isinstance(p, tuple)}
+    ints = [v for v in vals if _is_int(v)]
+    if ints:
+        vals -= set(ints)
+        ivs = sorted(ivs + [(v, v) for v in ints])
+    merged: list = []
+    for lo, hi in ivs:
+        if merged and lo <= merged[-1][1] + 1:
+            merged[-1] = (merged[-1][0], max(merged[-1][1], hi))
+        else:
+            merged.append((lo, hi))
+    return merged, vals
+
+
+def _complement(ivs, vals, dom: Domain):
+    """(intervals, values) of dom minus the set (integers: interval arithmetic)."""
+    if dom.values is not None:
+        return [], [v for v in dom.values if v not in vals and not (_is_int(v) and any(lo <= v <= hi for lo, hi in ivs))]
+    if dom.sparse is not None:
+        rest = [v for v in dom.sparse if not any(lo <= v <= hi for lo, hi in ivs)]
+        return [(v, v) for v in rest], []
+    out, lo = [], dom.lo
+    for a, b in ivs:
+        if lo <= a - 1:
+            out.append((lo, a - 1))
+        lo = b + 1
+    if lo <= dom.hi:
+        out.append((lo, dom.hi))
+    return out, []
+
+
+def _member_plain(e, ivs: list, vals: list, dom: Domain | None):
+    """e in (ivs ∪ vals) without complements: ranges for runs >= 3, equalities, `Member`."""
+    total = sum(hi - lo + 1 for lo, hi in ivs) + len(vals)
+    if total == 1:
+        return eq(e, Const(ivs[0][0] if ivs else vals[0]))
+    if vals:  # not integers (a column holds one kind of value)
+        return Member(e, tuple(vals))
+    lo_d = dom.lo if dom is not None and dom.is_int else None
+    hi_d = dom.hi if dom is not None and dom.is_int else None
+    if dom is not None and dom.sparse is not None:
+        lo_d, hi_d = min(dom.sparse), max(dom.sparse)
+    parts, singles = [], []
+    for lo, hi in ivs:
+        if hi - lo + 1 >= 3:
+            conds = []
+            if lo_d is None or lo > lo_d:
+                conds.append(Op("ge", (e, Const(lo))))
+            if hi_d is None or hi < hi_d:
+                conds.append(Op("le", (e, Const(hi))))
+            parts.append(and_(*conds))
+        else:
+            singles.extend(range(lo, hi + 1))
+    if singles:
+        parts.append(eq(e, Const(singles[0])) if len(singles) == 1 else Member(e, tuple(singles)))
+    return or_(*parts)
+
+
+def sortkey(v):
+    return (0, v, "") if isinstance(v, (int, bool)) else (1, 0, str(v))
+
