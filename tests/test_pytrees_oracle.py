@@ -2,13 +2,15 @@
 
 Random trees of every node kind (tests/randmodels.py `oracle_case`: memory
 composites, decorators and parallels mixed) whose leaves follow a per-tick
-script are run three ways, and every node's status in every tick must agree:
+script are run four ways, and every node's status in every tick must agree:
 
 1. on real py_trees 2.x, each node kind built from py_trees' own class
-   (`PYTREES` below; leaves are Behaviours returning their script's status);
+   (`to_pytrees` below; leaves are Behaviours returning their script's status);
 2. in the interpreter (interp/), on the same tree as a model whose leaves
    read the tick counter `t`;
-3. on NuSMV, through the IR lowering: many trees are checked in one model
+3. (60 of them) through the generated py_trees package (`build --target
+   python`), which must tick like the trees built from py_trees' classes;
+4. on NuSMV, through the IR lowering: many trees are checked in one model
    (each under `failure_is_running success_is_running`, which always returns
    running and so never stops it, all under one parallel), with one
    invariant per tree: in the state where `t == k`, every node has the
@@ -347,20 +349,32 @@ def issue_cases():
 ISSUE = issue_cases()
 
 
+def run_package(case: OracleCase, tmp_path, name: str) -> list[dict]:
+    """The tree through `btm-verify build --target python`, ticked: statuses per tick."""
+    build_package(case.model, {}, tmp_path, package=name)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        pkg = importlib.import_module(name)
+    finally:
+        sys.path.remove(str(tmp_path))
+    tree = pkg.Tree(pkg.ScriptedEnvironment([{}] * case.ticks))
+    return [tree.tick().statuses for _ in range(case.ticks)]
+
+
+def test_generated_package_equals_pytrees_on_random_trees(tmp_path):
+    """The build target (py_trees' classes, TickTimeout for `timeout`) ticks like
+    the trees built here from py_trees' classes (py_trees' own Timeout)."""
+    for case in cases(60):
+        got = run_package(case, tmp_path / str(case.seed), f"oracle_pkg_{case.seed}")
+        assert _diff(case, got, run_pytrees(case)) is None, _diff(case, got, run_pytrees(case))
+
+
 @pytest.mark.parametrize("name,case,facts", ISSUE, ids=[x[0] for x in ISSUE])
 def test_issue10_examples_pytrees_interpreter_and_build(name, case, facts, tmp_path):
     want = run_pytrees(case)
     assert {k: want[k[0]][k[1]] for k in facts} == facts, "py_trees itself"
     assert _diff(case, run_interpreter(case), want) is None
-    pkg_name = f"issue10_{case.seed}"
-    build_package(case.model, {}, tmp_path, package=pkg_name)
-    sys.path.insert(0, str(tmp_path))
-    try:
-        pkg = importlib.import_module(pkg_name)
-    finally:
-        sys.path.remove(str(tmp_path))
-    tree = pkg.Tree(pkg.ScriptedEnvironment([{}] * case.ticks))
-    got = [tree.tick().statuses for _ in range(case.ticks)]
+    got = run_package(case, tmp_path, f"issue10_{case.seed}")
     assert _diff(case, got, want) is None, "the generated py_trees package"
 
 
