@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -61,10 +62,12 @@ def test_the_drone_crash_carries_the_grid_picture(tmp_path):
 
 
 def test_an_engine_timeout_is_an_error_and_earlier_results_stay(tmp_path):
-    """liveness_ctl takes NuSMV ~20 s on this model; with --timeout 1 the engine is stopped."""
+    """liveness_ctl takes NuSMV ~8 s of checking on this model (safety 0.3 s, the build 0.1 s):
+    with --timeout 5 the engine is stopped there, with a wide margin on a loaded machine."""
     out = tmp_path / "timeout.xml"
+    page = tmp_path / "timeout.html"
     rc = main(["check", str(DRONE), "-q", "--spec", "safety", "--spec", "liveness_ctl",
-               "--without-monitor", "loop", "--timeout", "1", "--junit", str(out)])
+               "--without-monitor", "loop", "--timeout", "5", "--junit", str(out), "--html", str(page)])
     assert rc == 2
     suite, by_name = cases(out)
     assert list(by_name) == ["safety", "liveness_ctl"]
@@ -73,6 +76,10 @@ def test_an_engine_timeout_is_an_error_and_earlier_results_stay(tmp_path):
     assert isinstance(error, Error) and error.type == "engine error"
     assert "not checked" in error.message and "timeout" in error.message
     assert suite.errors == 1 and suite.failures == 0
+    # the HTML page lists the spec the engine did not answer, with the engine's message
+    data = json.loads(re.search(r'id="report-data">(.*?)</script>', page.read_text(), re.S).group(1))
+    (missing,) = data["not_checked"]
+    assert missing["spec"] == "liveness_ctl" and "timeout" in missing["message"]
 
 
 def test_a_rerun_replaces_its_own_file_but_never_a_foreign_one(tmp_path):

@@ -26,21 +26,28 @@ def html_text(check_json: dict, model=None) -> str:
     return render_html(report_data(check_json, model))
 
 
+def not_checked(check_json: dict, specs) -> list[str]:
+    """The names of `specs` without a result in `check_json` (the engine failed first)."""
+    answered = {r["spec"] for r in check_json.get("results", [])}
+    return [s.name for s in specs if s.name not in answered]
+
+
 def junit_report(check_json: dict, model, specs, fault=None) -> str:
     """JUnit XML of one `check` run; `specs`: the specs it was asked to check
     (those without a result were stopped by `fault`, an EngineError)."""
     from .junit import junit_suite, junit_text
 
-    answered = {r["spec"] for r in check_json.get("results", [])}
-    missing = [s.name for s in specs if s.name not in answered]
     message = fault.one_line() if fault is not None else None
-    return junit_text(junit_suite(check_json, model, missing, message))
+    return junit_text(junit_suite(check_json, model, not_checked(check_json, specs), message))
 
 
 def write_check_reports(outputs, html_path, junit_path, check_json: dict, model, specs, fault=None) -> None:
-    """The --html and --junit files of `check` (paths already claimed in `outputs`)."""
+    """The --html and --junit files of `check` (paths already claimed in `outputs`).
+    The page lists the specs the engine did not answer, with its message."""
     if html_path is not None:
-        outputs.write_text(html_path, html_text(check_json, model))
+        message = fault.one_line() if fault is not None else ""
+        missing = [{"spec": name, "message": message} for name in not_checked(check_json, specs)]
+        outputs.write_text(html_path, html_text({**check_json, "not_checked": missing}, model))
     if junit_path is not None:
         outputs.write_text(junit_path, junit_report(check_json, model, specs, fault))
 

@@ -75,6 +75,11 @@
         el("td", { class: "message" }, r.verdict === "violated" ? "" : r.message || ""));
       return tr;
     });
+    for (const m of DATA.not_checked || []) {
+      rows.push(el("tr", { class: "verdict-unknown", "data-spec": m.spec }, el("td", {}, m.spec), el("td", {}, ""),
+        el("td", { class: "verdict" }, "not checked"), el("td", {}, engine), el("td", {}, ""), el("td", {}, ""),
+        el("td", {}, "\u2014"), el("td", { class: "message" }, m.message)));
+    }
     const table = el("table", { id: "specs", class: "grid-table" },
       el("thead", {}, el("tr", {}, ["spec", "kind", "verdict", "engine", "method", "seconds", "counterexample", "message"].map((h) => el("th", {}, h)))),
       el("tbody", {}, rows));
