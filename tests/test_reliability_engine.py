@@ -168,6 +168,33 @@ CUTS = {
 }
 
 
+LOOPLESS = "\"{nusmv}\" \"$@\" | grep -v 'Loop starts here'\n"  # drops the lasso's loop mark
+ONE_SHOT = ROOT / "models" / "examples" / "one_shot.bt"  # work_forever = G F …: violated
+
+
+def test_lasso_without_its_loop_is_an_engine_output_error(nusmv, tmp_path, capsys):
+    fake = _script(tmp_path / "NuSMV", LOOPLESS.format(nusmv=nusmv.path))
+    assert main(["check", str(ONE_SHOT), "--engine", str(fake), "--spec", "work_forever", "-q"]) == 2
+    err = capsys.readouterr().err  # G F p was checked as AG AF p: the trace builder sees it
+    assert "lost its loop" in err and "internal error" not in err and err.count("\n") == 1
+
+
+def test_ltl_bdd_counterexample_without_loop_is_refused_by_the_engine_layer(nusmv, tmp_path):
+    from btm_verify import api
+    from btm_verify.engines import Property
+    from btm_verify.errors import EngineError
+
+    lowered = api.lower(ONE_SHOT, gf_as_ctl=False)  # keep G F p an LTLSPEC
+    smv = tmp_path / "m.smv"
+    smv.write_text(lowered.smv)
+    prop = Property(next(p.name for p in lowered.ts.specs if p.spec == "work_forever"), "ltl")
+    assert nusmv.check(smv, [prop])[0].trace.loop_start is not None  # the real output is a lasso
+    fake = _script(tmp_path / "NuSMV", LOOPLESS.format(nusmv=nusmv.path))
+    liar = type(nusmv)(fake, nusmv.version, nusmv.capabilities, nusmv.commands)
+    with pytest.raises(EngineError, match="without its loop"):
+        liar.check(smv, [prop], method="bdd")
+
+
 @pytest.mark.parametrize("cut", sorted(CUTS) + ["output_ends_mid_trace"])
 def test_cut_trace_is_an_engine_output_error(nusmv, tmp_path, capsys, cut):
     awk = CUTS.get(cut, "/-> State: 1.3/ {exit} {print}")  # the last: the stream just stops

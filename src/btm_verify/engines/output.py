@@ -111,6 +111,10 @@ def parse_check(text: str, kind: str, method: str, bound: int | None) -> CheckOu
         # counterexample: keep the verdict, drop the trace
         if "-> State:" in rest and not _SPURIOUS.search(rest):
             trace = parse_text_trace(rest)
+            if kind == "ltl" and method == "bdd" and trace.loop_start is None:
+                # the BDD LTL algorithm only ever finds fair lassos: the loop was cut off
+                raise EngineError("cannot read the engine's trace: an LTL counterexample without "
+                                  "its loop (the output was cut)")
         return CheckOutcome("violated", trace, line, None)
     bounds = [int(b) for b in _NO_CEX.findall(text)] + [int(b) for b in _NO_PROOF.findall(text)]
     if bounds:

@@ -160,6 +160,12 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
         raise EngineError(f"{result.engine}'s counterexample for {result.name} is incomplete: its "
                           f"first state lacks {len(missing)} of the model's {len(ts.provenance)} "
                           f"symbols (e.g. {missing[0]}); the engine's output was cut or garbled")
+    if (result.trace.loop_start is None and result.method.startswith("bdd")
+            and model.specs[result.name].kind == "ltl"):
+        # BDD checks of an LTL spec (also G F p as AG AF p) always give a lasso
+        raise EngineError(f"{result.engine}'s counterexample for {result.name} has lost its loop "
+                          "(a BDD check of an LTL spec always gives a lasso): the engine's output "
+                          "was cut or garbled")
     states = [_State(raw, ts.provenance) for raw in result.trace.states]
     derived = _fill_derived(model, ts, result.trace.states, states)
     loop = result.trace.loop_start
