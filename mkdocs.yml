@@ -24,4 +24,5 @@ nav:
   - Drone scenario and benchmarks: drone-benchmarks.md
   # Topic pages by other helpers: one nav line each, below this comment.
   - Node semantics (py_trees): semantics.md
+  - Reports (HTML, JUnit), spec files, plots: reports.md
   - Campaigns (the check matrix on Dask): campaigns.md
