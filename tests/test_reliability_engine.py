@@ -231,3 +231,16 @@ def test_engine_that_crashes_at_start_is_reported_plainly(nusmv, tmp_path, capsy
     assert main(argv + (["--interactive"] if interactive else [])) == 2
     err = capsys.readouterr().err
     assert "crashed with signal SIGSEGV" in err and err.count("\n") == 1
+
+
+def test_stop_signal_wins_over_a_failing_cleanup():
+    from btm_verify.engines import processes
+
+    with pytest.raises(processes.Interrupted) as info:
+        with processes.unwind_on_signals():
+            try:
+                os.kill(os.getpid(), signal.SIGHUP)
+            finally:  # e.g. a status line written to the terminal that SIGHUP closed
+                raise OSError(5, "Input/output error")
+    assert info.value.signum == signal.SIGHUP
+    assert processes.interrupted(info.value) == 128 + signal.SIGHUP

@@ -111,6 +111,12 @@ def unwind_on_signals(signals=STOP_SIGNALS):
     previous = {s: signal.signal(s, handler) for s in signals}
     try:
         yield
+    except BaseException as exc:
+        if fired and not isinstance(exc, Interrupted):
+            # a cleanup on the way up failed (e.g. writing to the terminal SIGHUP closed):
+            # the stop signal is still why the command ends
+            raise Interrupted(fired[0]) from exc
+        raise
     finally:
         if fired:  # the stack has unwound: kill what a `finally` could not reach
             kill_all()
