@@ -56,7 +56,7 @@ def _write_html(args, report, trace):
     from ..report import saved_report_html
 
     model = None if args.no_view else _model_of(trace, report)
-    with open(args.trace, encoding="utf-8") as fh:
+    with open(args.trace, encoding="utf-8-sig") as fh:
         data = json.load(fh)  # load_report checked its shape
     inputs = [args.trace] + (model_inputs(model) if model is not None else [])
     write_text(args.html, saved_report_html(data, model, args.spec), inputs=inputs, force=args.force,
