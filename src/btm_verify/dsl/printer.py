@@ -5,16 +5,33 @@ condition as the checker sees it; it parses back to an equal expression.
 """
 from __future__ import annotations
 
+import itertools
+
 from . import model as m
+from .valueset import Span
 
 _INFIX = {"+": "+", "-": "-", "*": "*", "div": "div", "mod": "mod", "==": "==", "!=": "!=",
           "<": "<", "<=": "<=", ">": ">", ">=": ">=", "and": "and", "or": "or",
           "implies": "->", "iff": "<->"}
 
 
-def _members(members: frozenset) -> str:
-    items = sorted(members, key=repr)
-    return "{" + ", ".join(str(t[0]) if len(t) == 1 else "(" + ", ".join(map(str, t)) + ")" for t in items) + "}"
+def _value(v) -> str:
+    return ("true" if v else "false") if isinstance(v, bool) else str(v)
+
+
+def _item(cols) -> str:
+    return cols[0] if len(cols) == 1 else "(" + ", ".join(cols) + ")"
+
+
+def _members(members) -> str:
+    """A set literal; a ValueSet's boxes stay ranges (`{0..1000000000}`), never enumerated."""
+    points = getattr(members, "points", members)
+    items = [_item([_value(v) for v in t]) for t in sorted(points, key=repr)]
+    for box in getattr(members, "boxes", ()):
+        # a column of several bool/enum values becomes one item per value (few of them)
+        cols = [[f"{c.lo}..{c.hi}"] if isinstance(c, Span) else sorted(map(_value, c)) for c in box]
+        items += [_item(list(combo)) for combo in itertools.product(*cols)]
+    return "{" + ", ".join(items) + "}"
 
 
 def expr_text(e: m.Expr) -> str:

@@ -1,7 +1,6 @@
 """Tables: inline rows or a CSV file, checked against the parameter domains."""
 from __future__ import annotations
 
-import itertools
 from pathlib import Path
 
 from ...errors import Location
@@ -9,7 +8,7 @@ from .. import ast_nodes as P
 from .. import model as m
 from ..limits import check_size
 from ..valueset import Span, box_size, box_values
-from .common import _err, _fmt, _in_domain, input_file
+from .common import _err, _fmt, _in_domain, input_file, type_column
 
 
 class Tables:
@@ -41,7 +40,7 @@ class Tables:
             for p in params:
                 total *= len(p.values())
             if len(rows) != total:
-                missing = next(k for k in itertools.product(*[p.values() for p in params]) if k not in rows)
+                missing = next(k for k in box_values(tuple(type_column(p) for p in params)) if k not in rows)
                 raise _err(f"table '{d.name}' has no row for {_fmt(missing)} "
                            f"({len(rows)} of {total} keys given)", d.loc,
                            "add the missing rows or an `else` value")
