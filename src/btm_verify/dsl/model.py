@@ -27,11 +27,11 @@ Memory of nodes (`memory` composites, Repeat, Retry, Timeout, OneShot) is in `No
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Hashable, Union
+from typing import Union
 
 from ..errors import Location
 from ..ltl.formula import Formula
-from ..semantics import ExprVisitor
+from ..semantics import TICK_STATUSES, VERDICTS, ExprVisitor
 
 # --------------------------------------------------------------------------- types
 
@@ -86,8 +86,8 @@ class TupleType:
 
 Type = Union[IntType, BoolType, EnumType, TupleType]
 
-STATUS = EnumType("Status", ("success", "failure", "running"))
-VERDICT = EnumType("Verdict", ("safe", "unsafe", "unknown"))
+STATUS = EnumType("Status", tuple(s.value for s in TICK_STATUSES))  # success, failure, running
+VERDICT = EnumType("Verdict", tuple(v.value for v in VERDICTS))  # safe, unsafe, unknown
 BOOL = BoolType()
 
 # --------------------------------------------------------------------------- expressions
