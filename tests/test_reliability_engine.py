@@ -195,6 +195,14 @@ def test_ltl_bdd_counterexample_without_loop_is_refused_by_the_engine_layer(nusm
         liar.check(smv, [prop], method="bdd")
 
 
+def test_cut_trace_keeps_the_other_specs_results(nusmv, tmp_path, capsys):
+    fake = _script(tmp_path / "NuSMV", f"\"{nusmv.path}\" \"$@\" | awk '{CUTS['incomplete_first_state']}'\n")
+    assert main(["check", str(SMALL_MODEL), "--engine", str(fake), "-q"]) == 2
+    out, err = capsys.readouterr()
+    assert "bounded" in out and "reaches_max" in out and "holds" in out  # partial results shown
+    assert "never_max is incomplete" in err and err.count("\n") == 1
+
+
 @pytest.mark.parametrize("cut", sorted(CUTS) + ["output_ends_mid_trace"])
 def test_cut_trace_is_an_engine_output_error(nusmv, tmp_path, capsys, cut):
     awk = CUTS.get(cut, "/-> State: 1.3/ {exit} {print}")  # the last: the stream just stops

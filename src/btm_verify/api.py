@@ -131,7 +131,11 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
     out = CheckResult(lowered, engine, build_seconds=time.monotonic() - started)
     results = _run_engine(lowered, engine, properties, spec_of, out, method, bound, timeout,
                           interactive, on_progress)
-    out.reports = [_report(lowered, spec_of[res.name], res) for res in results]
+    for res in results:
+        try:
+            out.reports.append(_report(lowered, spec_of[res.name], res))
+        except EngineError as exc:  # this spec's trace is broken: keep the other specs' results
+            out.fault = out.fault or exc
     return out
 
 
