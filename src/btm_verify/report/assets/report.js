@@ -305,7 +305,7 @@
       root.appendChild(this.section);
       this.tree = treeSvg((id) => this.pick(id));
       this.treePane.appendChild(this.tree.svg);
-      if (DATA.tree.partial) this.treePane.appendChild(el("p", { class: "note" }, "The model file was not found: the tree shows only the nodes that ran."));
+      if (DATA.tree.partial) this.treePane.appendChild(el("p", { class: "note" }, "Drawn without the model (its file is gone, or --no-view): the tree shows only the nodes that ran, in the order they ran."));
       document.addEventListener("keydown", (ev) => this.onKey(ev));
     }
 
