@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 
+from ..semantics import ExprVisitor
 from . import model as m
 from .valueset import Span
 
@@ -34,25 +35,41 @@ def _members(members) -> str:
     return "{" + ", ".join(items) + "}"
 
 
-def expr_text(e: m.Expr) -> str:
-    if isinstance(e, m.Lit):
-        return ("true" if e.value else "false") if isinstance(e.value, bool) else str(e.value)
-    if isinstance(e, m.Var):
+class _Printer(ExprVisitor):
+    """Model expression → DSL text; an unknown expression kind raises InternalError."""
+
+    def visit_Lit(self, e):
+        return _value(e.value)
+
+    def visit_Var(self, e):
         return e.name
-    if isinstance(e, m.Unary):
-        arg = expr_text(e.arg)
+
+    def visit_Unary(self, e):
+        arg = self.visit(e.arg)
         return {"not": f"not ({arg})", "neg": f"-({arg})", "abs": f"abs({arg})"}[e.op]
-    if isinstance(e, m.Binary):
+
+    def visit_Binary(self, e):
         if e.op in ("min", "max"):
-            return f"{e.op}({expr_text(e.left)}, {expr_text(e.right)})"
-        return f"({expr_text(e.left)} {_INFIX[e.op]} {expr_text(e.right)})"
-    if isinstance(e, m.Ite):
-        return f"(if {expr_text(e.cond)} then {expr_text(e.then)} else {expr_text(e.other)})"
-    if isinstance(e, m.InSet):
-        left = expr_text(e.elems[0]) if len(e.elems) == 1 else "(" + ", ".join(map(expr_text, e.elems)) + ")"
+            return f"{e.op}({self.visit(e.left)}, {self.visit(e.right)})"
+        return f"({self.visit(e.left)} {_INFIX[e.op]} {self.visit(e.right)})"
+
+    def visit_Ite(self, e):
+        return f"(if {self.visit(e.cond)} then {self.visit(e.then)} else {self.visit(e.other)})"
+
+    def visit_InSet(self, e):
+        left = self.visit(e.elems[0]) if len(e.elems) == 1 else "(" + ", ".join(map(self.visit, e.elems)) + ")"
         return f"({left} in {_members(e.members)})"
-    if isinstance(e, m.TableCall):
-        return f"{e.table}({', '.join(map(expr_text, e.args))})"
-    if isinstance(e, m.NodeStatus):
+
+    def visit_TableCall(self, e):
+        return f"{e.table}({', '.join(map(self.visit, e.args))})"
+
+    def visit_NodeStatus(self, e):
         return f"{e.status}({e.node})"
-    raise TypeError(f"not an expression: {e!r}")
+
+
+_PRINTER = _Printer()
+
+
+def expr_text(e: m.Expr) -> str:
+    """The DSL text of a checked expression (parses back to an equal one)."""
+    return _PRINTER.visit(e)
