@@ -252,3 +252,18 @@ def test_stop_signal_wins_over_a_failing_cleanup():
                 raise OSError(5, "Input/output error")
     assert info.value.signum == signal.SIGHUP
     assert processes.interrupted(info.value) == 128 + signal.SIGHUP
+
+
+def test_ignored_signals_stay_ignored():
+    """`nohup btm-verify …` ignores SIGHUP; btm-verify must not start catching it."""
+    from btm_verify.engines import processes
+
+    old = signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    try:
+        with processes.unwind_on_signals():
+            assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+            assert signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL  # caught
+            os.kill(os.getpid(), signal.SIGHUP)  # nothing happens
+        assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGHUP, old)

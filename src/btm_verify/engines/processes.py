@@ -93,7 +93,8 @@ def kill_all() -> None:
 @contextmanager
 def unwind_on_signals(signals=STOP_SIGNALS):
     """Within the block, the first stop signal raises :class:`Interrupted` (later ones are
-    ignored while the stack unwinds). Only in the main thread; elsewhere a no-op."""
+    ignored while the stack unwinds). Signals already ignored stay ignored. Only in the
+    main thread; elsewhere a no-op."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -108,7 +109,10 @@ def unwind_on_signals(signals=STOP_SIGNALS):
             return
         raise Interrupted(signum)
 
-    previous = {s: signal.signal(s, handler) for s in signals}
+    # a signal ignored by whoever started us stays ignored (`nohup` ignores SIGHUP; a
+    # shell's background job, SIGINT)
+    previous = {s: signal.signal(s, handler) for s in signals
+                if signal.getsignal(s) is not signal.SIG_IGN}
     try:
         yield
     except BaseException as exc:
