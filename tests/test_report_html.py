@@ -130,10 +130,12 @@ def press(driver, key):
     driver.find_element(By.TAG_NAME, "body").send_keys(key)
 
 
-def test_drone_counterexample_statuses_changes_and_grid_match_the_json(browser, tmp_path):
+@pytest.mark.parametrize("name", ["drone_10x10", "drone_10x10_sparse"])  # crash after 1 tick / after 2 ticks
+def test_drone_counterexample_statuses_changes_and_grid_match_the_json(browser, tmp_path, name):
     from selenium.webdriver.common.keys import Keys
 
-    html, report = check_report(tmp_path, DRONE, "--spec", "safety", "--without-monitor", "collision")
+    bt = ROOT / "models" / f"{name}.bt"
+    html, report = check_report(tmp_path, bt, "--spec", "safety", "--without-monitor", "collision")
     trace = report["results"][0]["trace"]
     open_page(browser, html)
     data = browser.execute_script("return window.btmReport.data")
@@ -148,7 +150,7 @@ def test_drone_counterexample_statuses_changes_and_grid_match_the_json(browser, 
         assert got["step"] == k
         press(browser, Keys.ARROW_RIGHT)
     assert page_state(browser)["crash"] == "true"  # the end: the drone on an obstacle
-    screenshot(browser, "drone_10x10_safety")
+    screenshot(browser, f"{name}_safety")
     for k in reversed(range(len(steps) - 1)):
         press(browser, Keys.ARROW_LEFT)
         assert page_state(browser)["step"] == k
@@ -157,13 +159,13 @@ def test_drone_counterexample_statuses_changes_and_grid_match_the_json(browser, 
         "return [...document.querySelectorAll('#ticklog a.node-link')].map(a => [a.textContent, a.getAttribute('href')])")
     from btm_verify.dsl import load
 
-    nodes = {n.name: n for n in load(DRONE).nodes()}
+    nodes = {n.name: n for n in load(bt).nodes()}
     assert [name for name, _ in links] == [n["name"] for n in trace["ticks"][0]["nodes"]]  # back at tick 0
     for name, href in links:
         url, line = href.rsplit("#L", 1)
-        assert url == DRONE.as_uri() and int(line) == nodes[name].loc.line
+        assert url == bt.as_uri() and int(line) == nodes[name].loc.line
     # the spec links to where it is written: the shared spec file the model imports
-    safety = load(DRONE).specs["safety"].loc
+    safety = load(bt).specs["safety"].loc
     assert safety.file.endswith("specs/drone.spec")
     assert browser.execute_script("return document.querySelector('#specs a.spec-name').getAttribute('href')") == \
         f"{Path(safety.file).resolve().as_uri()}#L{safety.line}"
