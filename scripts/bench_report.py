@@ -28,10 +28,8 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import random
 import shutil
-import statistics
 import sys
 import tempfile
 import time

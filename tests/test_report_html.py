@@ -18,7 +18,6 @@ import pytest
 from btm_verify.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
-DRONE = ROOT / "models" / "drone_10x10.bt"
 MEMORY = ROOT / "models" / "examples" / "memory.bt"
 SHOTS = ROOT / "bench_results" / "report_screenshots"
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
