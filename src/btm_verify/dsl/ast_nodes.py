@@ -343,6 +343,18 @@ class TDecorator(A):
 
 
 @dataclass
+class TBt(A):
+    """A BehaviorTree.CPP/Nav2 node `KIND(port: value, …) NAME { children }`
+    (dsl/btcpp_kinds.py)."""
+
+    kind: str  # the registration ID, e.g. 'ReactiveSequence'
+    ports: list  # [(port name, value AST (Num | BoolLit | Name), loc of the name)]
+    name: Optional[str]
+    children: list
+    loc: Location
+
+
+@dataclass
 class TRef(A):
     name: str
     loc: Location

@@ -566,12 +566,36 @@ class EternalGuard(Node):
     kind = "eternal_guard"
 
 
+@dataclass(frozen=True)
+class BtNode(Node):
+    """A BehaviorTree.CPP 4 / Nav2 node: `bt` is its registration ID
+    (dsl/btcpp_kinds.py), `ports` its port values ((name, value), …) with the
+    defaults filled in (ints, bools; a Switch's cases as values of its
+    variable's type), `var` a Switch's variable. Tick and halt follow the
+    BT.CPP/Nav2 sources: docs/btcpp-semantics.md, interp/btcpp.py."""
+
+    id: str
+    name: str
+    bt: str
+    children: tuple[Node, ...]
+    ports: tuple = ()
+    var: Expr | None = None
+    loc: Location | None = field(default=None, compare=False)
+
+    @property
+    def kind(self) -> str:
+        return self.bt
+
+    def port(self, key: str):
+        return dict(self.ports)[key]
+
+
 COMPOSITES = (Sequence, Selector, Parallel)
 DECORATORS = (Inverter, Force, Repeat, OneShot, Retry, Timeout, EternalGuard)
 
 
 def children(node: Node) -> tuple[Node, ...]:
-    if isinstance(node, COMPOSITES):
+    if isinstance(node, (COMPOSITES, BtNode)):
         return node.children
     if isinstance(node, DECORATORS):
         return (node.child,)

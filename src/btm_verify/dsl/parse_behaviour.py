@@ -6,7 +6,7 @@ from lark import Token, v_args
 
 from ..errors import BtmError
 from .ast_nodes import (Name, Num, SAssign, SChoose, SIf, SMonitor, SReturn, SubtreeDecl,
-                        TComposite, TDecorator, TRef, TreeDecl)
+                        TBt, TComposite, TDecorator, TRef, TreeDecl)
 from .grammar import op_word as _op
 
 
@@ -69,6 +69,19 @@ class BehaviourRules:
             else:
                 kids.append(c)
         return TComposite(kind, mods, name, kids, self._loc(meta), selected)
+
+    @v_args(meta=True)
+    def bt_node(self, meta, ch):
+        kind = str(ch[0].children[0])
+        ports, name, kids = [], None, []
+        for c in ch[1:]:
+            if isinstance(c, lark.Tree) and c.data == "bt_ports":
+                ports = [(str(p.children[0]), p.children[1], self._loc(p.children[0])) for p in c.children]
+            elif isinstance(c, Token) and c.type == "NAME":
+                name = str(c)
+            else:
+                kids.append(c)
+        return TBt(kind, ports, name, kids, self._loc(meta))
 
     @v_args(meta=True)
     def inverter(self, meta, ch):

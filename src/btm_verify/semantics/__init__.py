@@ -13,7 +13,7 @@ Imports nothing from dsl/, ir/ or interp/: every layer may import it.
 from __future__ import annotations
 
 from . import intervals
-from .constants import ACTIVE, INVERTED, PENDING, TICK_STATUSES, VERDICTS, Status, Verdict
+from .constants import ACTIVE, INVERTED, NODE_STATUSES, PENDING, TICK_STATUSES, VERDICTS, Status, Verdict
 from .domains import domain_size, in_domain, int_range_size, is_int
 from .operators import (
     BINARY, BINARY_IR, BINARY_OPS, BOOL_RESULT, PY_DIV_MOD_SOURCE, PY_HELPERS, TO_IR, UNARY, BinaryOp, EvalError,
@@ -22,7 +22,7 @@ from .operators import (
 from .visitor import ExprVisitor
 
 __all__ = [
-    "intervals", "ACTIVE", "INVERTED", "PENDING", "TICK_STATUSES", "VERDICTS", "Status", "Verdict",
+    "intervals", "ACTIVE", "INVERTED", "PENDING", "TICK_STATUSES", "NODE_STATUSES", "VERDICTS", "Status", "Verdict",
     "domain_size", "in_domain", "int_range_size", "is_int", "BINARY", "BINARY_IR", "BINARY_OPS",
     "BOOL_RESULT", "PY_DIV_MOD_SOURCE", "PY_HELPERS", "TO_IR", "UNARY", "BinaryOp", "EvalError", "apply_binary",
     "apply_unary", "c_div", "c_mod", "is_member", "ExprVisitor",

@@ -15,16 +15,22 @@ class Status(StrEnum):
     """What a Behavior Tree node returns when ticked.
 
     SUCCESS, FAILURE and RUNNING are the statuses of a tick (`TICK_STATUSES`);
-    INVALID is py_trees' "not ticked yet", used only by runtime/pytrees_*."""
+    SKIPPED is BehaviorTree.CPP 4's fourth one (RunOnce after its run; only
+    BT.CPP node kinds return it, see docs/btcpp-semantics.md); INVALID is
+    py_trees' "not ticked yet", used only by runtime/pytrees_*."""
 
     SUCCESS = "success"
     FAILURE = "failure"
     RUNNING = "running"
+    SKIPPED = "skipped"
     INVALID = "invalid"
 
 
 TICK_STATUSES: tuple[Status, ...] = (Status.SUCCESS, Status.FAILURE, Status.RUNNING)
-"""The statuses a ticked node can return, in the model's order."""
+"""The statuses an action can return, in the model's order."""
+
+NODE_STATUSES: tuple[Status, ...] = TICK_STATUSES + (Status.SKIPPED,)
+"""Every status a ticked node can return (SKIPPED: BT.CPP kinds only)."""
 
 INVERTED = {"success": "failure", "failure": "success", "running": "running"}
 """What an Inverter makes of its child's status (plain words: IR constants keep

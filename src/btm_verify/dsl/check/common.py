@@ -2,12 +2,12 @@
 from __future__ import annotations
 
 from ...errors import BtmError
-from ...semantics import ACTIVE, TICK_STATUSES, in_domain
+from ...semantics import ACTIVE, NODE_STATUSES, in_domain
 from .. import model as m
 from ..valueset import Span
 
 BUILTIN_FUNCS = {"min", "max", "abs", "clamp"}
-STATUS_FUNCS = {s.value for s in TICK_STATUSES} | {ACTIVE}  # success(n) … active(n) in specs
+STATUS_FUNCS = {s.value for s in NODE_STATUSES} | {ACTIVE}  # success(n) … skipped(n), active(n) in specs
 RESERVED = BUILTIN_FUNCS | STATUS_FUNCS | {"Status", "Verdict"}
 
 

@@ -4,11 +4,12 @@ from __future__ import annotations
 from .. import ast_nodes as P
 from .. import model as m
 from ..limits import check_size
+from .btcpp import BtNodes
 from .common import Ctx, _err
 from .statements import _rename_stmts
 
 
-class Tree:
+class Tree(BtNodes):
     """Part of `Checker`: the `tree` declaration → the expanded `model.Node` tree."""
 
     def _tree(self, tree: P.TreeDecl, subtrees: dict) -> m.Node:
@@ -39,6 +40,8 @@ class Tree:
             return self._expand_composite(t)
         if isinstance(t, P.TDecorator):
             return self._expand_decorator(t)
+        if isinstance(t, P.TBt):
+            return self._expand_bt(t, self._new_id(t.name))
         raise _err("expected a tree node", t.loc)
 
     def _expand_ref(self, t: P.TRef) -> m.Node:
@@ -178,7 +181,7 @@ class _Namer:
                 return n
 
     def name(self, t, given=None) -> None:
-        if isinstance(t, P.TComposite):
+        if isinstance(t, (P.TComposite, P.TBt)):
             if given:
                 t.name = given
             elif t.name is None:
