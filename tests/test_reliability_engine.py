@@ -1,7 +1,7 @@
 """Stop signals, engine start-up, timeouts and broken engine output (issue 11 items 3, 6).
 
-Signal tests run the real `btm-verify check` on a model NuSMV needs about 5 s for
-(drone_10x10 liveness), send the signal while NuSMV runs, and look in /proc for
+Signal tests run the real `btm-verify check` on a model NuSMV needs seconds for
+(three nested counters), send the signal while NuSMV runs, and look in /proc for
 any process still running whose command line names the test's private TMPDIR
 (the engine's argv holds the .smv path inside it). The fault tests use
 deliberately broken engines: shell scripts that hang after the banner, or that
@@ -24,7 +24,24 @@ from btm_verify.engines import base
 pytestmark = pytest.mark.engine
 
 ROOT = Path(__file__).resolve().parent.parent
-SLOW_MODEL = ROOT / "models" / "drone_10x10.bt"  # liveness: about 5 s of NuSMV
+# three nested counters: NuSMV needs 40^3 = 64000 BDD image steps (about 3 s) to reach the top,
+# while the front end has almost nothing to do
+SLOW_MODEL_TEXT = """\
+model slow_counter
+const N = 39
+blackboard { a: 0..N = 0
+  b: 0..N = 0
+  c: 0..N = 0 }
+action inc {
+  if a < N { a := a + 1 } else {
+    a := 0
+    if b < N { b := b + 1 } else { b := 0; if c < N { c := c + 1 } else { c := 0 } }
+  }
+  return success
+}
+tree inc
+spec never_top = invariant not (a == N and b == N and c == N)
+"""
 SMALL_MODEL = ROOT / "models" / "examples" / "counter.bt"
 
 
@@ -61,16 +78,25 @@ def _ours(tmp: Path) -> list[str]:
     return sorted(p.name for p in tmp.iterdir() if p.name.startswith("btm"))
 
 
+def _default_signals():
+    """In the child: a suite run as a background job inherits an ignored SIGINT, which
+    btm-verify rightly keeps ignoring; these tests are about signals that are not."""
+    for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(s, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig,interactive", [
     (signal.SIGTERM, False), (signal.SIGHUP, False), (signal.SIGINT, False), (signal.SIGTERM, True)],
     ids=["SIGTERM", "SIGHUP", "SIGINT", "SIGTERM-interactive"])
 def test_stop_signal_kills_engine_and_removes_temp_files(nusmv, tmp_path, sig, interactive):
     tmp = tmp_path / "tmp"
     tmp.mkdir()
-    argv = [sys.executable, "-m", "btm_verify.cli", "check", str(SLOW_MODEL), "--spec", "liveness", "-q"]
+    model = tmp_path / "slow.bt"
+    model.write_text(SLOW_MODEL_TEXT)
+    argv = [sys.executable, "-m", "btm_verify.cli", "check", str(model), "-q"]
     proc = subprocess.Popen(argv + (["--interactive"] if interactive else []),
                             env=dict(os.environ, TMPDIR=str(tmp)), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals)
     try:
         deadline = time.monotonic() + 30
         while not _running(str(tmp)) and time.monotonic() < deadline and proc.poll() is None:
