@@ -33,8 +33,10 @@ class AigerProblem:
         self.build_seconds = time.monotonic() - t0
 
     def supports(self, name: str) -> bool:
+        """Invariants, and `G F p` / `AG AF p` (liveness.py)."""
+        from .liveness import gf_argument
         p = self.specs.get(name)
-        return p is not None and p.kind == "invariant"
+        return p is not None and (p.kind == "invariant" or gf_argument(p) is not None)
 
     def _output(self, name: str):
         if name not in self._outputs:

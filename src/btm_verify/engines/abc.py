@@ -148,7 +148,9 @@ class ABC(Engine):
                 if not cex.is_file():
                     raise EngineError(f"ABC reported a counterexample for {prop.name} but wrote none")
                 trace = problem.decode(prop.name, cex.read_text(), frames)
-        return PropertyResult(name=prop.name, kind=prop.kind, verdict=verdict, engine=self.name,
+        # AG AF p is checked as the LTL G F p it is equivalent to (liveness to safety)
+        kind = "ltl" if prop.kind == "ctl" else prop.kind
+        return PropertyResult(name=prop.name, kind=kind, verdict=verdict, engine=self.name,
                               method=method, seconds=round(time.monotonic() - t0, 4),
                               bound=bound if verdict == "unknown" else None, trace=trace,
                               message=f"{message} ({size['ands']} ands, {size['latches']} latches)")
