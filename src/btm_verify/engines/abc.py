@@ -141,7 +141,8 @@ class ABC(Engine):
             aig, cex = Path(tmp) / "p.aig", Path(tmp) / "p.cex"
             size = problem.write(prop.name, aig)
             script = f"read_aiger {aig}; {self.abc_command(method, bound)}; print_status; write_cex {cex}"
-            out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit)
+            out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit,
+                                  nominal=timeout)
             verdict, frames = parse_status(out, self.name)
             trace, message = None, f"{method}: " + _summary(out)
             if verdict == "violated":
@@ -155,8 +156,10 @@ class ABC(Engine):
                               bound=bound if verdict == "unknown" else None, trace=trace,
                               message=f"{message} ({size['ands']} ands, {size['latches']} latches)")
 
-    def run_script(self, script: str, timeout: float, what: str, memory_limit: int | None = None) -> str:
-        """ABC's output for `script`; EngineError on a timeout or a crash."""
+    def run_script(self, script: str, timeout: float, what: str, memory_limit: int | None = None,
+                   nominal: float | None = None) -> str:
+        """ABC's output for `script`; EngineError on a timeout (`nominal`: the limit to name
+        in the message) or a crash."""
         try:
             proc = subprocess.Popen([str(self.path), "-c", script], stdin=subprocess.DEVNULL,
                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -167,7 +170,7 @@ class ABC(Engine):
         try:
             out, _ = proc.communicate(timeout=max(timeout, 0.01))
         except subprocess.TimeoutExpired:
-            raise EngineError(f"timeout: abc took longer than {timeout:g} s checking property "
+            raise EngineError(f"timeout: abc took longer than {nominal or timeout:g} s checking property "
                               f"{what}; process killed") from None
         finally:
             processes.kill_group(proc.pid)
