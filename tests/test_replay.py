@@ -65,11 +65,13 @@ def _mutants(doc):
     yield "ticks missing", edit(lambda t: t.pop("ticks"))
     yield "loop_start out of range", edit(lambda t: t.__setitem__("loop_start", 99))
     yield "node not an object", edit(lambda t: t["ticks"][0]["nodes"].__setitem__(0, "root"))
+    yield "huge depth", edit(lambda t: t["ticks"][0]["nodes"][0].__setitem__("depth", 10 ** 30))
+    yield "nested too deeply", ("[" * 100_000 + "]" * 100_000).encode()
 
 
 CASES = ["a list", "a number", "a string", "null", "not UTF-8", "not JSON", "results not a list",
          "a result not an object", "state null", "state value an object", "string depth", "boolean index",
-         "ticks missing", "loop_start out of range", "node not an object"]
+         "ticks missing", "loop_start out of range", "node not an object", "huge depth", "nested too deeply"]
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -117,3 +119,8 @@ def test_replay_html_never_writes_over_its_inputs(report, capsys):
             assert main(["replay", str(rpt), "--html", str(target), *force]) == 2
             assert "refusing" in capsys.readouterr().err
     assert rpt.read_bytes() == before
+
+
+def test_a_byte_order_mark_is_accepted(report, tmp_path, capsys):
+    rc, err = _replay(tmp_path, capsys, b"\xef\xbb\xbf" + json.dumps(report[1]).encode())
+    assert rc == 0 and err == ""

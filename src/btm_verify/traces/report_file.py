@@ -79,11 +79,18 @@ class Report:
 def load_report(path: str) -> Report:
     """The tick traces in a report (or a single saved trace), shape-checked."""
     try:
+        return _load_report(path)
+    except RecursionError:
+        raise BtmError(f"{path}: JSON nested too deeply to be a report", hint=_HINT) from None
+
+
+def _load_report(path: str) -> Report:
+    try:
         raw = Path(path).read_bytes()
     except OSError as exc:
         raise BtmError(f"cannot read {path}: {exc.strerror}", hint=_HINT) from None
     try:
-        data = json.loads(raw.decode("utf-8"))
+        data = json.loads(raw.decode("utf-8-sig"))
     except UnicodeDecodeError as exc:
         raise BtmError(f"{path}: not UTF-8 text (byte {exc.start})", hint=_HINT) from None
     except json.JSONDecodeError as exc:
@@ -109,11 +116,12 @@ def load_report(path: str) -> Report:
 
 
 def _kind(v) -> str:
-    return {dict: "object", list: "list", str: "string", bool: "boolean", type(None): "null"}.get(
-        type(v), "number")
+    return {dict: "object", list: "list", str: "string", bool: "boolean", type(None): "null",
+            float: "fractional number"}.get(type(v), "number")
 
 
 _SCALAR = (int, str, bool)
+MAX_DEPTH = 4096  # deeper than any tree the checker accepts
 
 
 class _Shape:
@@ -185,12 +193,19 @@ def _strings(s: _Shape, key) -> list:
     return v
 
 
+def _depth(n: _Shape) -> int:
+    depth = n.get("depth", int)
+    if not 0 <= depth <= MAX_DEPTH:
+        raise BtmError(f"{n.file}: {n.where}.depth {depth} is not a tree depth (0..{MAX_DEPTH})", hint=_HINT)
+    return depth
+
+
 def _tick(t: _Shape) -> Tick:
     return Tick(
         index=t.get("index", int), state=t.mapping("state"), choices=t.mapping("choices"),
         ticked=t.get("ticked", bool, True),
         nodes=[NodeRun(id=n.get("id", str), name=n.get("name", str), kind=n.get("kind", str),
-                       depth=n.get("depth", int), status=n.get("status", str)) for n in t.objects("nodes")],
+                       depth=_depth(n), status=n.get("status", str)) for n in t.objects("nodes")],
         writes=[Write(var=w.get("var", str), old=_value(w, "old"), new=_value(w, "new"),
                       node=w.get("node", (str, type(None))), stmt=w.get("stmt", str),
                       order=w.get("order", int, 0)) for w in t.objects("writes")],
