@@ -114,3 +114,13 @@ def test_a_model_without_specs_is_a_located_error(tmp_path):
     run = cli("check", bare)
     assert run.returncode == 2
     assert run.stderr.startswith(f"{bare}:1:1: error: the model m has no spec")
+
+
+def test_option_values_are_checked_before_any_work(tmp_path):
+    for argv, what in [(["check", COUNTER, "--method", "bmc", "--bound", "-1"], "--bound"),
+                       (["simulate", COUNTER, "--ticks", "-3"], "--ticks"),
+                       (["simulate", COUNTER, "--animate", "nan"], "--animate"),
+                       (["build", COUNTER, "-o", tmp_path / "p", "--package", "class"], "--package")]:
+        run = cli(*argv)
+        assert run.returncode == 2 and what in run.stderr and run.stderr.count("\n") == 1, (argv, run.stderr)
+    assert not (tmp_path / "p").exists()

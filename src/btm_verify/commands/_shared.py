@@ -61,3 +61,30 @@ class Elapsed:
 
     def __rich__(self):
         return f"{self.label} … {time.monotonic() - self.since:.0f} s"
+
+
+def nonnegative_int(text: str) -> int:
+    """argparse type: an integer >= 0 (a usage error, exit 2, otherwise)."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text} is negative (give 0 or more)")
+    return value
+
+
+def nonnegative_seconds(text: str) -> float:
+    """argparse type: a finite number of seconds >= 0."""
+    import argparse
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"{text} is not a number of seconds >= 0")
+    return value

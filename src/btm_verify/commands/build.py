@@ -11,6 +11,7 @@ without it this command stops with a one-line error before writing anything.
 from __future__ import annotations
 
 import importlib.util
+import keyword
 
 from ..errors import BtmError
 from ..outputs import Outputs, os_error
@@ -39,8 +40,9 @@ def run(args) -> int:
 
     require_py_trees()
     model = load_model(args.file, args.without_monitor)
-    if args.package is not None and not args.package.isidentifier():
-        raise BtmError(f"--package {args.package!r} is not a Python identifier")
+    if args.package is not None and (not args.package.isidentifier() or keyword.iskeyword(args.package)):
+        raise BtmError(f"--package {args.package!r} is not a Python identifier that can be imported",
+                       hint="use letters, digits and _, not a Python keyword")
     outputs = Outputs.for_model(model, force=args.force)
     pkg = args.package or package_name(model)
     out = outputs.directory(args.output, "-o")

@@ -19,7 +19,8 @@ from ..engines.base import timeout_arg, timeout_help
 from ..outputs import Outputs
 from ..traces.render import render
 from ..traces.report_file import report_text
-from ._shared import Elapsed, add_force_argument, add_model_arguments, model_kwargs, show_view
+from ._shared import (Elapsed, add_force_argument, add_model_arguments, model_kwargs, nonnegative_int,
+                      show_view)
 
 
 def add_arguments(p):
@@ -31,7 +32,7 @@ def add_arguments(p):
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove"],
                    default="auto", help="pdr, int, bmc3, dprove: ABC's (docs/engines-abc.md)")
-    p.add_argument("--bound", type=int, metavar="K", help="BMC bound (default 20 with --method bmc)")
+    p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc)")
     p.add_argument("--timeout", type=timeout_arg, metavar="S", help=timeout_help())
     p.add_argument("--interactive", action="store_true", help="one interactive engine session for all specs")
     p.add_argument("--emit-smv", metavar="PATH", help="also write the generated .smv here")

@@ -12,7 +12,7 @@ import json
 from .. import api, terminal
 from ..outputs import GENERATOR, JSON_FIELD, Outputs
 from ..simulation import SimResult, run_simulation
-from ._shared import add_force_argument, add_model_arguments, model_kwargs
+from ._shared import add_force_argument, add_model_arguments, model_kwargs, nonnegative_int, nonnegative_seconds
 
 simulate = run_simulation  # the run itself lives in simulation.py (tests call it by this name)
 __all__ = ["add_arguments", "run", "simulate", "SimResult"]
@@ -20,10 +20,10 @@ __all__ = ["add_arguments", "run", "simulate", "SimResult"]
 
 def add_arguments(p):
     add_model_arguments(p)
-    p.add_argument("--ticks", type=int, default=20, metavar="N", help="number of ticks (default 20)")
+    p.add_argument("--ticks", type=nonnegative_int, default=20, metavar="N", help="number of ticks (default 20)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
     p.add_argument("--json", metavar="PATH", help="also write the trace as JSON")
-    p.add_argument("--animate", type=float, default=0.2, metavar="S",
+    p.add_argument("--animate", type=nonnegative_seconds, default=0.2, metavar="S",
                    help="on a terminal, redraw the view every S seconds per tick (0: final picture only)")
     p.add_argument("--quiet", "-q", action="store_true", help="print the summary only")
     p.add_argument("--no-view", action="store_true", help="do not draw the model's view (e.g. grid)")
