@@ -31,10 +31,12 @@ from typing import Iterator, Mapping
 
 from ..dsl import model as m
 from ..errors import BtmError, InternalError
+from . import btcpp
 from .events import (Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped,
                      TickResult, Write)
 from ..semantics import Status
 from .expr import EvalError, compile_expr, in_domain
+from .stages import stage_values, stages_read
 from .state import State
 
 SUCCESS, FAILURE, RUNNING = Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value
@@ -81,7 +83,7 @@ class _Tick:
     """The working data of one tick."""
 
     __slots__ = ("values", "stages", "events", "statuses", "new_mem", "mon", "choices",
-                 "used", "status")
+                 "used", "status", "frozen")
 
     def __init__(self, state: State, choices, statuses):
         self.values = state.values_dict()
@@ -93,6 +95,7 @@ class _Tick:
         self.choices = choices
         self.used = {}
         self.status = None  # the current action's decided status
+        self.frozen = set()  # BT.CPP: nodes left running, untouched, by a running parent (btcpp.py)
 
 
 class Interpreter:
@@ -116,6 +119,7 @@ class Interpreter:
         self.depth = {}
         self._depths(model.root, 0)
         self._fn_cache: dict[int, tuple] = {}
+        self._stage_cache: dict[int, tuple] = {}
 
         # memory-bearing nodes, in pre-order
         self.memory_nodes = [n for n in self.nodes if self._has_memory(n)]
@@ -140,6 +144,9 @@ class Interpreter:
                                hint="pass it to Interpreter(model, monitors)")
             if name not in model.monitors:
                 raise InternalError(f"interpreter: monitor {name!r} has no declaration")
+        for n in self.nodes:
+            if isinstance(n, m.BtNode) and btcpp.choice_name(n):
+                self._choice_domains[btcpp.choice_name(n)] = (False, True)
         self.monitor_names = tuple(used_monitors)
         self._atoms = {
             name: tuple((p, self._fn(e)) for p, e in model.monitors[name].atoms.items())
@@ -156,11 +163,15 @@ class Interpreter:
 
     @staticmethod
     def _has_memory(n) -> bool:
+        if isinstance(n, m.BtNode):
+            return btcpp.default(n) is not None
         return (isinstance(n, (m.Sequence, m.Selector, m.Parallel)) and n.memory) or isinstance(
             n, (m.Repeat, m.Retry, m.Timeout, m.OneShot))
 
     @staticmethod
     def _memory_default(n):
+        if isinstance(n, m.BtNode):
+            return btcpp.default(n)
         if isinstance(n, (m.Sequence, m.Selector, m.Repeat, m.Retry, m.Timeout)):
             return 0
         if isinstance(n, m.Parallel):
@@ -173,7 +184,9 @@ class Interpreter:
         """node id -> tuple of the values its memory can take."""
         out = {}
         for n in self.memory_nodes:
-            if isinstance(n, (m.Sequence, m.Selector)):
+            if isinstance(n, m.BtNode):
+                out[n.id] = btcpp.domain(n)
+            elif isinstance(n, (m.Sequence, m.Selector)):
                 out[n.id] = tuple(range(len(n.children)))
             elif isinstance(n, (m.Repeat, m.Retry)):
                 out[n.id] = tuple(range(max(n.n, 1)))
@@ -255,13 +268,26 @@ class Interpreter:
 
     def holds(self, expr: m.Expr, state: State, tick_result: TickResult | None = None) -> bool:
         """Truth of a spec atom: variables read the pre-tick `state`,
-        `NodeStatus` reads ``tick_result.statuses`` ('active' = ticked)."""
-        sts = tick_result.statuses if tick_result is not None else None
-        return bool(self._fn(expr)(state._d, sts))
+        `NodeStatus` reads ``tick_result.statuses`` ('active' = ticked),
+        `Stage` (after(x), after(x, n)) the tick's stages (stages.py)."""
+        return bool(self.evaluate(expr, state, tick_result))
 
     def evaluate(self, expr: m.Expr, state: State, tick_result: TickResult | None = None):
         sts = tick_result.statuses if tick_result is not None else None
-        return self._fn(expr)(state._d, sts)
+        wanted = self._stage_keys(expr)
+        vals = state._d
+        if wanted:
+            if tick_result is None:
+                raise InternalError("a spec reading after(…) evaluated without its tick")
+            vals = {**vals, **stage_values(self, wanted, state, tick_result)}
+        return self._fn(expr)(vals, sts)
+
+    def _stage_keys(self, expr: m.Expr) -> tuple:
+        hit = self._stage_cache.get(id(expr))
+        if hit is None or hit[0] is not expr:
+            hit = (expr, stages_read(expr))
+            self._stage_cache[id(expr)] = hit
+        return hit[1]
 
     # ------------------------------------------------------------------ ticks
 
@@ -310,6 +336,8 @@ class Interpreter:
         for n in self.memory_nodes:
             if n.id in t.new_mem:
                 new_mem.append((n.id, t.new_mem[n.id]))
+            elif isinstance(n, m.BtNode):  # not ticked (or halted): BT.CPP's halt()
+                new_mem.append((n.id, btcpp.not_ticked(n, mem[n.id])))
             elif isinstance(n, m.OneShot):
                 new_mem.append((n.id, mem[n.id]))
             else:
@@ -339,9 +367,13 @@ class Interpreter:
         node keeps its memory only if it and every ancestor returned running
         in this tick. OneShot's latched status survives a stop (py_trees'
         OneShot.terminate ignores INVALID)."""
-        if not alive and node.id in t.new_mem and not isinstance(node, m.OneShot):
+        frozen = node.id in t.frozen
+        if isinstance(node, m.BtNode):
+            if not alive and node.id in t.new_mem and (t.statuses[node.id] == RUNNING or frozen):
+                t.new_mem[node.id] = (btcpp.not_ticked if frozen else btcpp.halted)(node, t.new_mem[node.id])
+        elif not alive and node.id in t.new_mem and not isinstance(node, m.OneShot):
             del t.new_mem[node.id]
-        alive = alive and t.statuses[node.id] == RUNNING
+        alive = alive and (t.statuses[node.id] == RUNNING or frozen)
         for c in m.children(node):
             self._drop_stopped(c, t, alive)
 
@@ -368,6 +400,8 @@ class Interpreter:
             return self._parallel(node, t, mem)
         if isinstance(node, m.DECORATORS):
             return self._decorator(node, t, mem)
+        if isinstance(node, m.BtNode):
+            return btcpp.tick(self, node, t, mem)
         raise InternalError(f"interpreter: unknown node type {type(node).__name__}")
 
     def _seq_sel(self, node, t: _Tick, mem: dict) -> str:

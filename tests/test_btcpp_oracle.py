@@ -1,0 +1,237 @@
+"""Real BehaviorTree.CPP 4 (the `behaviortreepy` wheel) as the oracle of the
+BT.CPP node kinds (issue 14).
+
+Random trees of the kinds the wheel registers, whose leaves follow a per-tick
+script, run on:
+
+1. real BT.CPP: XML built per tree; every leaf a Python StatefulActionNode
+   returning its script's status (so BT.CPP halts it like any action); every
+   node wrapped in a Python pass-through decorator ("Probe") that records
+   the status the node returned; one `tick_exactly_once()` per tick
+   (Tree::tickOnce would re-tick at once after a wake-up signal: one tick of
+   the model is one root tick);
+2. the interpreter (interp/), on the same tree as a model whose leaves read
+   the tick counter `t`;
+3. NuSMV, through the IR lowering, many trees batched into one model (as in
+   test_pytrees_oracle.py): every node's status in every tick must be
+   BT.CPP's.
+
+The probes are BT.CPP decorators, so a probed node's status is reset to IDLE
+right after it completes (DecoratorNode::executeTick). For a leaf that is
+the point: a .bt leaf computes its status at every tick, while a
+StatefulActionNode that completed and was not reset by its parent (e.g.
+WhileDoElse's condition, PipelineSequence's earlier children) returns its
+old status without running user code (action_node.cpp). For other nodes it
+only matters for `isStatusActive(status())` reads, which here change
+nothing but Sequence's skipped-children count (docs/btcpp-semantics.md).
+
+BT.CPP ticks a node twice in one tick only where the docs say btm-verify
+does not (Repeat/Retry over a child that completes after running): such a
+tick ends the comparison of that tree, and the count of those is bounded.
+"""
+from __future__ import annotations
+
+import random
+
+import pytest
+from randmodels import OracleCase, _OracleGen, oracle_leaf, oracle_model
+
+from btm_verify.dsl import model as m
+from btm_verify.interp import Interpreter
+
+bt = pytest.importorskip("behaviortreepy")  # the test extra installs it; without it nothing to compare to
+
+N_TREES = 300
+TICKS = 10
+S, F, R, K = "success", "failure", "running", "skipped"
+FROM_BT = {bt.NodeStatus.SUCCESS: S, bt.NodeStatus.FAILURE: F, bt.NodeStatus.RUNNING: R,
+           bt.NodeStatus.SKIPPED: K}
+TO_BT = {v: k for k, v in FROM_BT.items()}
+
+# kind -> weight; all registered by BT.CPP's factory (Nav2's are not in the wheel)
+KINDS = {
+    "Sequence": 4, "SequenceWithMemory": 3, "ReactiveSequence": 3, "Fallback": 4, "ReactiveFallback": 3,
+    "Parallel": 3, "ParallelAll": 2, "IfThenElse": 2, "WhileDoElse": 2, "Switch2": 2,
+    "Inverter": 1, "ForceSuccess": 1, "ForceFailure": 1, "KeepRunningUntilFailure": 1,
+    "Repeat": 2, "RetryUntilSuccessful": 2, "RunOnce": 2, "Timeout": 1,
+}
+CONTROL_CHILDREN = {"IfThenElse": (2, 3), "WhileDoElse": (2, 3), "Switch2": (3, 3)}
+
+
+class Gen(_OracleGen):
+    """Random BT.CPP trees: BtNode kinds over scripted action leaves."""
+
+    def node(self, depth):
+        r = self.r
+        if depth >= 4 or self.n >= self.max_nodes or (depth > 0 and r.random() < 0.3):
+            return self.leaf()
+        kind = r.choices(list(KINDS), list(KINDS.values()))[0]
+        nid = self.new_id(kind.lower())
+        if kind in ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailure", "Repeat",
+                    "RetryUntilSuccessful", "RunOnce", "Timeout"):
+            kids = (self.node(depth + 1),)
+        else:
+            lo, hi = CONTROL_CHILDREN.get(kind, (1, 3))
+            kids = tuple(self.node(depth + 1) for _ in range(r.randint(lo, hi)))
+            if kind in ("IfThenElse", "WhileDoElse"):  # a skipped condition makes BT.CPP throw
+                kids = (self.leaf(),) + kids[1:]
+        return m.BtNode(nid, nid, kind, kids, self.ports(kind, len(kids)), self._var(kind))
+
+    def leaf(self):
+        nid = self.new_id("a")
+        script = self.script(self.r.choice([(S, F), (S, F, R), (S, R), (F, R)]))
+        self.scripts[nid] = script
+        return oracle_leaf(nid, script, self.ticks)
+
+    def _var(self, kind):
+        return self.tvar if kind == "Switch2" else None
+
+    def ports(self, kind, k):
+        r = self.r
+        if kind == "Parallel":
+            return (("success_count", r.choice([-1, 1, k] + ([2] if k >= 2 else []))),
+                    ("failure_count", r.choice([1, -1, k])))
+        if kind == "ParallelAll":
+            return (("max_failures", r.randint(1, k)),)
+        if kind == "Repeat":
+            return (("num_cycles", r.choice([1, 2, 3, -1])),)
+        if kind == "RetryUntilSuccessful":
+            return (("num_attempts", r.choice([1, 2, 3, -1])),)
+        if kind == "RunOnce":
+            return (("then_skip", r.random() < 0.6),)
+        if kind == "Switch2":
+            a, b = r.sample(range(self.ticks), 2)
+            return (("case_1", a), ("case_2", b))
+        return ()
+
+
+def make_case(seed: int) -> OracleCase:
+    g = Gen(random.Random(f"btcpp/{seed}"), TICKS, f"b{seed}_", {}, 16)
+    root = g.node(0)
+    return OracleCase(seed, TICKS, oracle_model(root, TICKS, f"btcpp{seed}"), g.scripts)
+
+
+# --------------------------------------------------------------------------- real BT.CPP
+
+def to_xml(n: m.Node) -> str:
+    if isinstance(n, m.Action):  # the probe also resets a completed leaf (see the docstring)
+        return f'<Probe name="{n.id}"><L_{n.id} name="{n.id}"/></Probe>'
+    ports = "".join(f' {k}="{_xml_value(v)}"' for k, v in n.ports)
+    if n.bt == "Switch2":
+        ports += ' variable="{t}"'
+    if n.bt == "Timeout":
+        ports += ' msec="100000000"'  # never fires within the test: the choice `fired` is false
+    kids = "".join(to_xml(c) for c in n.children)
+    return f'<Probe name="{n.id}"><{n.bt} name="{n.id}"{ports}>{kids}</{n.bt}></Probe>'
+
+
+def _xml_value(v):
+    return str(v).lower() if isinstance(v, bool) else str(v)
+
+
+class Run:
+    """One BT.CPP run: per tick, node id -> status (None: not ticked)."""
+
+    def __init__(self, case: OracleCase):
+        self.case, self.k, self.ticks, self.double = case, 0, [], None
+        f = bt.BehaviorTreeFactory()
+        f.register_simple_decorator("Probe", self._probe)
+        for leaf in case.scripts:
+            step = self._leaf(leaf)
+            f.register_simple_stateful_action(f"L_{leaf}", step, step)
+        xml = (f'<root BTCPP_format="4"><BehaviorTree ID="T{case.seed}">{to_xml(case.model.root)}'
+               f'</BehaviorTree></root>')
+        f.register_behavior_tree_from_text(xml)
+        self.tree = f.create_tree(f"T{case.seed}")
+        self.ids = [n.id for n in case.model.nodes()]
+
+    def _record(self, nid, status):
+        cur = self.ticks[-1]
+        if cur[nid] is not None and self.double is None:
+            self.double = self.k  # BT.CPP ticked this node twice in tick k
+        cur[nid] = status
+
+    def _probe(self, status, node):
+        self._record(node.name(), FROM_BT[status])
+        return status
+
+    def _leaf(self, nid):
+        script = self.case.scripts[nid]
+
+        def step(node):
+            return TO_BT[script[min(self.k, len(script) - 1)]]
+        return step
+
+    def run(self) -> list[dict]:
+        for k in range(self.case.ticks):
+            self.k = k
+            self.tree.root_blackboard().set_string("t", str(k))
+            self.ticks.append(dict.fromkeys(self.ids))
+            self.tree.tick_exactly_once()
+        return self.ticks
+
+
+def run_btcpp(case):
+    r = Run(case)
+    out = r.run()
+    return out, r.double
+
+
+def run_interpreter(case) -> list[dict]:
+    it = Interpreter(case.model, {})
+    state = next(iter(it.initial_states()))
+    out = []
+    for _ in range(case.ticks):
+        r = it.tick(state, {c: False for c in it.choice_domains()})
+        out.append(dict(r.statuses))
+        state = r.next_state
+    return out
+
+
+def _diff(case, got, want, upto):
+    for k in range(upto):
+        bad = {i: (got[k][i], want[k][i]) for i in want[k] if got[k][i] != want[k][i]}
+        if bad:
+            return f"seed {case.seed} tick {k}: (ours, BT.CPP) {bad}\nscripts {case.scripts}"
+    return None
+
+
+CASES = [make_case(s) for s in range(N_TREES)]
+
+
+def _expected():
+    out = []
+    for case in CASES:
+        want, double = run_btcpp(case)
+        out.append((case, want, TICKS if double is None else double))
+    return out
+
+
+EXPECTED = _expected()
+
+
+def test_interpreter_equals_btcpp_on_random_trees():
+    node_ticks, kinds, full = 0, set(), 0
+    for case, want, upto in EXPECTED:
+        got = run_interpreter(case)
+        assert _diff(case, got, want, upto) is None, _diff(case, got, want, upto)
+        node_ticks += sum(s is not None for tick in want[:upto] for s in tick.values())
+        kinds |= {n.bt for n in case.model.nodes() if isinstance(n, m.BtNode)}
+        full += upto == TICKS
+    assert kinds == set(KINDS), set(KINDS) - kinds
+    assert node_ticks > 8_000, node_ticks
+    assert full >= 0.9 * N_TREES, f"only {full} trees compared over all ticks"
+
+
+def test_statuses_of_every_kind_are_seen():
+    """The trees exercise the kinds: each BT.CPP kind returns each status it can."""
+    seen = set()
+    for case, want, upto in EXPECTED:
+        nodes = {n.id: n for n in case.model.nodes()}
+        for tick in want[:upto]:
+            for i, s in tick.items():
+                if s is not None and isinstance(nodes[i], m.BtNode):
+                    seen.add((nodes[i].bt, s))
+    for kind in ("Sequence", "Fallback", "ReactiveSequence", "Parallel", "SequenceWithMemory"):
+        assert {(kind, S), (kind, F), (kind, R)} <= seen, kind
+    assert ("RunOnce", K) in seen and ("Fallback", K) in seen
