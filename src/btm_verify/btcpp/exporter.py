@@ -1,0 +1,1 @@
+def export_xml(model): raise RuntimeError
