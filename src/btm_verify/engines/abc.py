@@ -230,9 +230,13 @@ def find_abc(explicit: str | os.PathLike | None = None, timeout: float | None = 
 
 
 def choose_engine(explicit, method: str, timeout: float | None = None) -> Engine:
-    """The engine for `--engine`/`--method`: an explicit engine wins; ABC's own methods
+    """The engine for `--engine`/`--method`: ``portfolio`` races the first BDD engine found
+    against ABC (engines/portfolio.py); any other explicit engine wins; ABC's own methods
     mean ABC; `ic3` means nuXmv's IC3 when nuXmv is found, else ABC's pdr."""
     from .discovery import find_engine
+    if explicit and str(explicit).lower() == "portfolio":
+        from .portfolio import Portfolio
+        return Portfolio(find_engine(None, timeout=timeout), find_abc(None, timeout))
     if explicit:
         return find_engine(explicit, timeout=timeout)
     if method in ABC_METHODS:

@@ -28,6 +28,7 @@ from contextlib import contextmanager
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 _live: dict[int, str] = {}  # process group id -> what runs in it
+_owner: dict[int, int] = {}  # process group id -> ident of the thread that started it
 _lock = threading.Lock()
 _deferred: list[int] = []  # > 0 entries: inside `starting()`, signals wait
 _pending: list[int] = []  # a stop signal that arrived inside `starting()`
@@ -45,11 +46,19 @@ def started(pgid: int, what: str = "engine") -> None:
     """Record an engine process group (its leader's pid) until `ended`."""
     with _lock:
         _live[pgid] = what
+        _owner[pgid] = threading.get_ident()
 
 
 def ended(pgid: int) -> None:
     with _lock:
         _live.pop(pgid, None)
+        _owner.pop(pgid, None)
+
+
+def groups_of(thread_ident: int) -> list[int]:
+    """The registered groups a thread started (the portfolio kills its losing side's)."""
+    with _lock:
+        return [g for g, t in _owner.items() if t == thread_ident]
 
 
 def live() -> dict[int, str]:

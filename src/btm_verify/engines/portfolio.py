@@ -1,0 +1,121 @@
+"""The portfolio: NuSMV's BDDs and ABC's PDR race on each property; the first verdict wins.
+
+`Portfolio(bdd_engine, abc)` is an Engine that takes the same AIGER problem as
+ABC (which also carries the .smv path, `problem.smv_path`). For each property
+both sides start at once, each in a thread of its own that runs its engine
+in a process group of its own. The first *verdict* (holds or violated) wins;
+an `unknown` or a fault on one side leaves the race to the other. The losing
+side's process groups are killed (SIGKILL) and its thread joined before the
+next property starts, so no process and no temporary file outlives the race.
+The result's `engine` is the winner and its `method` reads e.g.
+``pdr (abc won)`` or ``bdd (nusmv won)``.
+
+Properties ABC cannot encode (CTL other than AG AF p) go to the BDD engine
+alone; on a single core there is no race, the BDD engine checks everything.
+"""
+from __future__ import annotations
+
+import os
+import queue
+import threading
+from dataclasses import replace
+from typing import ClassVar, Sequence
+
+from ..errors import EngineError
+from . import processes
+from .base import Engine, resolve_timeout
+from .results import Property, PropertyResult
+
+
+def cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover (not Linux)
+        return os.cpu_count() or 1
+
+
+class Portfolio(Engine):
+    name = "portfolio"
+    input_format: ClassVar[str] = "aiger"
+
+    def __init__(self, bdd: Engine, abc: Engine):
+        super().__init__(abc.path, f"{bdd.name} {bdd.version} + abc {abc.version}",
+                         frozenset(bdd.capabilities | abc.capabilities))
+        self.bdd, self.abc = bdd, abc
+
+    def resolve_method(self, method: str, kind: str) -> str:
+        return "auto"
+
+    def check(self, problem, properties: Sequence[Property], method: str = "auto",
+              bound: int | None = None, timeout: float | None = None,
+              interactive: bool = False, on_progress=None,
+              memory_limit: int | None = None) -> list[PropertyResult]:
+        limit = resolve_timeout(timeout)
+        results: list[PropertyResult] = []
+        for prop in properties:
+            prop = prop if isinstance(prop, Property) else Property(*prop)
+            try:
+                if cores() < 2 or not problem.supports(prop.name):
+                    r = self.bdd.check(problem.smv_path, [prop], method="auto", timeout=limit,
+                                       memory_limit=memory_limit)[0]
+                else:
+                    r = self.race(problem, prop, limit, memory_limit)
+            except EngineError as exc:
+                raise EngineError(exc.message, partial=results, hint=exc.hint) from None
+            results.append(r)
+            if on_progress:
+                on_progress(r)
+        return results
+
+    def race(self, problem, prop: Property, timeout: float, memory_limit: int | None) -> PropertyResult:
+        """Both engines on `prop`; the first verdict, the loser killed."""
+        done: queue.Queue = queue.Queue()
+        sides = {
+            "bdd": lambda: self.bdd.check(problem.smv_path, [prop], method="bdd", timeout=timeout,
+                                          memory_limit=memory_limit)[0],
+            "abc": lambda: self.abc.check_one(problem, prop, "pdr", None, timeout, memory_limit),
+        }
+        if prop.kind != "invariant":
+            problem.write(prop.name, os.devnull)  # build the liveness product before the race
+        threads = {}
+        for side, fn in sides.items():
+            t = threading.Thread(target=_run_side, args=(side, fn, done), daemon=True)
+            threads[side] = t
+            t.start()
+        winner, faults, unknown = None, [], None
+        try:
+            for _ in sides:
+                side, res, exc = done.get()
+                if exc is not None:
+                    faults.append(exc)
+                elif res.verdict == "unknown":
+                    unknown = unknown or res
+                else:
+                    winner = res
+                    break
+        finally:
+            for side, t in threads.items():
+                _stop(t)
+        if winner is None:
+            if unknown is not None:
+                return unknown
+            raise faults[0]
+        method = f"{winner.method} ({winner.engine} won)"
+        return replace(winner, method=method)
+
+
+def _run_side(side: str, fn, done: queue.Queue) -> None:
+    try:
+        done.put((side, fn(), None))
+    except EngineError as exc:
+        done.put((side, None, exc))
+    except Exception as exc:  # a bug on one side must not hang the race
+        done.put((side, None, EngineError(f"{side} side failed: {exc}")))
+
+
+def _stop(t: threading.Thread) -> None:
+    """Kill the thread's engine process groups until the thread has returned."""
+    while t.is_alive():
+        for g in processes.groups_of(t.ident):
+            processes.kill_group(g)
+        t.join(0.05)
