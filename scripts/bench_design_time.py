@@ -15,6 +15,16 @@ peak resident memory of the NuSMV process (from wait4's rusage), and the .smv
 size. `liveness` (LTL) is checked up to --ltl-max, `liveness_ctl` (the same
 property as CTL AG AF) up to --live-max; bigger grids are skipped, not failed.
 
+End to end per engine and method (issue 12): ``--engines abc:pdr,nusmv:bdd,portfolio:auto``
+runs ``btm-verify check models/drone_NxN_F.bt --spec S --engine E --method M`` on the
+committed paper models instead, one process per run under ``--mem-cap`` MB of address
+space, and reports the wall time of the whole command, the "model built in" seconds
+it prints (load + monitors + lowering + emit), the engine's seconds, the method that
+answered and the peak resident memory of the largest process (Python or engine, from
+/usr/bin/time's %M). Writes bench_results/design_time_engines.csv.
+
+    python scripts/bench_design_time.py --engines abc:pdr,nusmv:bdd --only 10 --only 20 --specs safety
+
 Writes bench_results/design_time.csv and bench_results/design_time.png;
 `--plot` (alone) redraws the scaling figure from the saved CSVs as
 bench_results/scaling.svg and .png (scripts/plot_bench.py).
@@ -177,7 +187,11 @@ def main(argv=None) -> int:
     ap.add_argument("--plot", action="store_true",
                     help="run nothing: draw the scaling figure OUT/scaling.svg/.png from the CSVs in OUT "
                          "(scripts/plot_bench.py)")
+    ap.add_argument("--engines", help="end to end per ENGINE:METHOD, comma-separated (e.g. abc:pdr,nusmv:bdd)")
+    ap.add_argument("--mem-cap", type=int, default=6000, help="address-space cap per run in MB (--engines)")
     args = ap.parse_args(argv)
+    if args.engines:
+        return run_engines(args)
     if args.plot:
         import plot_bench
 
@@ -228,6 +242,74 @@ def main(argv=None) -> int:
         plot(rows, png_path)
         print(f"wrote {csv_path.relative_to(ROOT) if csv_path.is_relative_to(ROOT) else csv_path} and {png_path.name}")
     return 0
+
+
+E2E_FIELDS = ["grid", "family", "n", "spec", "engine", "method", "answered_by", "verdict", "build_s",
+              "engine_s", "wall_s", "peak_mb", "load", "note"]
+
+
+def run_engines(args) -> int:
+    """End-to-end `btm-verify check` per grid, spec and ENGINE:METHOD (see the module docstring)."""
+    import json
+
+    configs = [tuple(c.split(":", 1)) if ":" in c else (c, "auto") for c in args.engines.split(",") if c]
+    specs = [s for s in args.specs.split(",") if s]
+    args.out.mkdir(parents=True, exist_ok=True)
+    csv_path = args.out / "design_time_engines.csv"
+    rows = []
+    print(f"{'grid':22} {'spec':8} {'engine:method':18} {'verdict':8} {'answered by':18} {'build':>6} "
+          f"{'engine':>8} {'wall':>8} {'peak MB':>8}")
+    for grid in gen_drone.paper_grids(args.only):
+        if args.family and grid.family not in args.family:
+            continue
+        bt = ROOT / "models" / f"{grid.name}.bt"
+        for spec in specs:
+            for engine, method in configs:
+                row = _run_check(bt, spec, engine, method, args.timeout, args.mem_cap, json)
+                row.update(grid=grid.name, family=grid.family, n=grid.n, spec=spec, engine=engine,
+                           method=method, load=Path("/proc/loadavg").read_text().split()[0])
+                rows.append(row)
+                print(f"{grid.name:22} {spec:8} {engine + ':' + method:18} {row['verdict']:8} "
+                      f"{row['answered_by']:18} {row['build_s']:>6} {row['engine_s']:>8} {row['wall_s']:>8} "
+                      f"{row['peak_mb']:>8} {row['note']}", flush=True)
+                with csv_path.open("w", newline="") as fh:
+                    w = csv.DictWriter(fh, E2E_FIELDS)
+                    w.writeheader()
+                    w.writerows(rows)
+    print(f"wrote {csv_path}")
+    return 0
+
+
+def _run_check(bt: Path, spec: str, engine: str, method: str, timeout: float, mem_cap: int, json) -> dict:
+    with tempfile.TemporaryDirectory(prefix="bench-e2e-") as tmp:
+        out, rss = Path(tmp) / "r.json", Path(tmp) / "rss"
+        cmd = ["/usr/bin/time", "-f", "%M", "-o", str(rss), "prlimit", f"--as={mem_cap * 1024 * 1024}", "--",
+               sys.executable, "-m", "btm_verify.cli", "check", str(bt), "--spec", spec, "--engine", engine,
+               "--method", method, "--timeout", str(timeout), "--json", str(out), "-q"]
+        t = time.perf_counter()
+        try:
+            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout + 120, cwd=ROOT)
+        except subprocess.TimeoutExpired:
+            return {"verdict": "timeout", "answered_by": "", "build_s": "", "engine_s": "",
+                    "wall_s": round(time.perf_counter() - t, 1), "peak_mb": "", "note": "harness timeout"}
+        wall = time.perf_counter() - t
+        found = re.findall(r"^(\d+)\s*$", rss.read_text(), re.M) if rss.exists() else []
+        row = {"wall_s": round(wall, 2), "peak_mb": round(int(found[-1]) / 1024) if found else "",
+               "build_s": "", "engine_s": "", "answered_by": "", "note": ""}
+        m = re.search(r"model built in ([\d.]+) s", proc.stdout)
+        row["build_s"] = float(m.group(1)) if m else ""
+        if out.exists():
+            data = json.loads(out.read_text())
+            res = [r for r in data["results"] if r["spec"] == spec]
+            if res:
+                r = res[0]
+                row.update(verdict=r["verdict"], engine_s=round(r["seconds"], 2),
+                           answered_by=r["method"])
+                return row
+        err = [ln for ln in proc.stderr.splitlines() if "error" in ln.lower()]
+        row.update(verdict="timeout" if any("timeout" in e for e in err) else "error",
+                   note=(err[-1] if err else proc.stderr.strip()[-160:])[:160])
+        return row
 
 
 if __name__ == "__main__":
