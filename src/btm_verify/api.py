@@ -27,10 +27,12 @@ __all__ = ["load", "lower", "check", "simulate", "select_specs", "CheckResult", 
            "Lowered", "SimResult"]
 
 
-def load(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = ()):
+def load(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = (),
+         nodes: Iterable[str] = (), leaves: str | None = None):
     """Parse and check the .bt file at `path` with the specs of `spec_files`
-    added; drop the named monitors' statements."""
-    return load_model(path, without_monitors, spec_files)
+    added; drop the named monitors' statements. A `.xml` file is BT.CPP XML,
+    imported with the node libraries `nodes` and the leaves file `leaves`."""
+    return load_model(path, without_monitors, spec_files, nodes, leaves)
 
 
 def _model(model, without_monitors=()):

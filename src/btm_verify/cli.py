@@ -12,7 +12,7 @@ import argparse
 import sys
 
 from . import __version__
-from .commands import build, check, engine, ltl2ba, matrix, monitor, replay, simulate, smv
+from .commands import build, check, engine, export, import_, ltl2ba, matrix, monitor, replay, simulate, smv
 from .errors import BtmError, InternalError
 
 SUBCOMMANDS = {
@@ -24,6 +24,8 @@ SUBCOMMANDS = {
     "build": (build, "generate a runnable Python (py_trees) implementation of the tree"),
     "simulate": (simulate, "run the model's interpreter with a random environment"),
     "smv": (smv, "write the .smv model of a .bt file"),
+    "import": (import_, "import a BehaviorTree.CPP XML tree as a .bt model"),
+    "export": (export, "export a .bt model's tree as BehaviorTree.CPP 4 XML"),
     "matrix": (matrix, "run a verification campaign (PLAN.toml) on Dask, with a result cache"),
 }
 

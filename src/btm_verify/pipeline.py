@@ -22,13 +22,21 @@ class MonitorOptions:
     translator_path: str | None = None
 
 
-def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = ()):
+def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = (),
+               nodes: Iterable[str] = (), leaves: str | None = None):
     """The checked model of the .bt file at `path` (plus the specs of
-    `spec_files`, dsl/spec_files.py) without the named monitors."""
+    `spec_files`, dsl/spec_files.py) without the named monitors. A `.xml`
+    path is BehaviorTree.CPP XML, imported first (btcpp/, with the node
+    libraries `nodes` and the leaves side file `leaves`)."""
     from .dsl import load
 
     spec_files = list(spec_files)
-    model = load(str(path), spec_files=spec_files) if spec_files else load(str(path))
+    if str(path).lower().endswith(".xml"):
+        from .btcpp import load_xml
+
+        model = load_xml(path, spec_files, list(nodes), leaves)
+    else:
+        model = load(str(path), spec_files=spec_files) if spec_files else load(str(path))
     without = list(without_monitors)
     return model.without_monitors(without) if without else model
 

@@ -1,1 +1,111 @@
-def export_xml(model): raise RuntimeError
+"""A checked .bt model -> BehaviorTree.CPP 4 XML (Groot 2 opens it, BT.CPP loads it).
+
+* `<root BTCPP_format="4" main_tree_to_execute=MODEL>`, one `<BehaviorTree>`
+  for the tree and one per reused subtree (a node whose copies `NAME@k` are
+  more than its parent's becomes `<SubTree ID="NAME"/>` at each use);
+* every node gets `name=` (its .bt name), so importing the file again gives the
+  same names; BT.CPP kinds keep their ports (ports the .bt ignores, such as
+  RateController's hz, are not in the model and BT.CPP's defaults apply);
+* leaves: `check`/`env_check` -> a Condition, `action` -> an Action, with the
+  XML ID recorded by `btm-verify import` (view btcpp) or else the leaf's name;
+  IDs that Nav2's library does not know are declared in `<TreeNodesModel>`;
+* py_trees kinds (sequence, selector, parallel, repeat, …) have different tick
+  semantics than BT.CPP's nodes: exporting one is a located error naming it.
+Leaf bodies are not exported: the robot's C++ implements the leaves.
+"""
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from collections import Counter
+
+from ..dsl import model as m
+from ..errors import BtmError
+from .library import default_library
+
+PY_TREES_HINT = {
+    "Sequence": "Sequence, ReactiveSequence or SequenceWithMemory", "Selector": "Fallback or ReactiveFallback",
+    "Parallel": "Parallel or ParallelAll", "Inverter": "Inverter", "Repeat": "Repeat(num_cycles: N)",
+    "Retry": "RetryUntilSuccessful(num_attempts: N)", "Timeout": "Timeout(msec: …)", "OneShot": "RunOnce",
+    "Force": "ForceSuccess, ForceFailure or KeepRunningUntilFailure", "EternalGuard": "ReactiveSequence",
+}
+
+
+def _base(node_id: str) -> str:
+    return node_id.split("@", 1)[0]
+
+
+class _Exporter:
+    def __init__(self, model):
+        self.model = model
+        self.view = model.views.get("btcpp", {}) if isinstance(model.views, dict) else {}
+        self.copies = Counter(_base(n.id) for n in m.walk(model.root))
+        self.subtrees: dict = {}  # name -> ET.Element (BehaviorTree)
+        self.leaf_ids: dict = {}  # XML ID -> category
+
+    def element(self, n, parent_count: int) -> ET.Element:
+        base = _base(n.id)
+        if self.copies[base] > parent_count and n is not self.model.root:
+            if base not in self.subtrees:
+                bt = ET.Element("BehaviorTree", {"ID": base})
+                self.subtrees[base] = bt
+                bt.append(self._node(n, self.copies[base]))
+            return ET.Element("SubTree", {"ID": base})
+        return self._node(n, parent_count)
+
+    def _node(self, n, count: int) -> ET.Element:
+        if isinstance(n, (m.Action, m.Check)):
+            return self._leaf(n)
+        if not isinstance(n, m.BtNode):
+            kind = type(n).__name__
+            hint = PY_TREES_HINT.get(kind, "a BT.CPP kind")
+            raise BtmError(f"node '{n.name}' is a py_trees {kind.lower()}, which has no BT.CPP counterpart "
+                           "with the same tick semantics", n.loc, f"write it with {hint} to export it")
+        attrs = {"name": _base(n.id)}
+        if n.var is not None:
+            attrs["variable"] = "{" + getattr(n.var, "name", str(n.var)) + "}"
+        for key, val in n.ports:
+            attrs[key] = ("true" if val else "false") if isinstance(val, bool) else str(val)
+        el = ET.Element(n.bt, attrs)
+        for c in n.children:
+            el.append(self.element(c, count))
+        return el
+
+    def _leaf(self, n) -> ET.Element:
+        name = _base(n.id)
+        recorded = self.view.get(n.name)
+        if isinstance(recorded, str) and "_" in recorded:
+            cat, xml_id = recorded.split("_", 1)
+            category = "Condition" if cat == "condition" else "Action"
+        else:
+            category = "Condition" if isinstance(n, m.Check) else "Action"
+            xml_id = n.name
+        self.leaf_ids[xml_id] = category
+        return ET.Element(xml_id, {"name": name})
+
+    def tree_nodes_model(self) -> ET.Element | None:
+        known = default_library()
+        custom = sorted(i for i in self.leaf_ids if known.get(i) is None)
+        if not custom:
+            return None
+        tnm = ET.Element("TreeNodesModel")
+        for i in custom:
+            tnm.append(ET.Element(self.leaf_ids[i], {"ID": i}))
+        return tnm
+
+
+def export_xml(model, source: str = "") -> str:
+    """The BT.CPP 4 XML text of `model` (a checked dsl.model.Model)."""
+    ex = _Exporter(model)
+    main = ET.Element("BehaviorTree", {"ID": model.name})
+    main.append(ex.element(model.root, 1))
+    root = ET.Element("root", {"BTCPP_format": "4", "main_tree_to_execute": model.name})
+    root.append(main)
+    for name in sorted(ex.subtrees):
+        root.append(ex.subtrees[name])
+    tnm = ex.tree_nodes_model()
+    if tnm is not None:
+        root.append(tnm)
+    ET.indent(root, "  ")
+    head = '<?xml version="1.0" encoding="UTF-8"?>\n'
+    head += f"<!-- generated by btm-verify export{' from ' + source if source else ''} -->\n"
+    return head + ET.tostring(root, encoding="unicode") + "\n"

@@ -24,6 +24,14 @@ def add_model_arguments(p, translator: bool = True, without: bool = True):
         p.add_argument("--translator-path", metavar="PATH", help="path of the ltl2ba or spin binary")
 
 
+def add_nodes_arguments(p):
+    """--nodes and --leaves: how a BT.CPP XML file is imported (import, check; docs/btcpp-import.md)."""
+    p.add_argument("--nodes", action="append", default=[], metavar="FILE",
+                   help="a node library in nav2_tree_nodes.xml's format (repeatable; Nav2's is built in)")
+    p.add_argument("--leaves", metavar="FILE.bt",
+                   help="a .bt side file for an XML tree: leaf bodies, blackboard variables, an environment")
+
+
 def add_force_argument(p):
     p.add_argument("--force", action="store_true",
                    help="replace existing output files that btm-verify did not write")

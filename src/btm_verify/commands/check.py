@@ -19,8 +19,8 @@ from ..engines.base import timeout_arg, timeout_help
 from ..outputs import Outputs
 from ..traces.render import render
 from ..traces.report_file import report_text
-from ._shared import (Elapsed, add_force_argument, add_model_arguments, model_kwargs, nonnegative_int,
-                      show_view)
+from ._shared import (Elapsed, add_force_argument, add_model_arguments, add_nodes_arguments, model_kwargs,
+                      nonnegative_int, show_view)
 
 
 def add_arguments(p):
@@ -28,6 +28,7 @@ def add_arguments(p):
     p.add_argument("--spec", action="append", default=[], metavar="NAME", help="a spec to check (repeatable)")
     p.add_argument("--specs", action="append", default=[], metavar="FILE",
                    help="add the specs of a spec file, e.g. specs/drone.spec (repeatable)")
+    add_nodes_arguments(p)  # for a BT.CPP XML file (docs/btcpp-import.md)
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove"],
@@ -53,7 +54,8 @@ def run(args) -> int:
     started = time.monotonic()
     with err.status(Elapsed("building the model")):
         # G F p as AG AF p needs a CTL-capable method; BMC and IC3 keep the LTL form
-        model = api.load(args.file, spec_files=args.specs) if args.specs else args.file
+        xml_opts = {"nodes": args.nodes, "leaves": args.leaves} if args.nodes or args.leaves else {}
+        model = api.load(args.file, spec_files=args.specs, **xml_opts) if args.specs or xml_opts else args.file
         lowered = api.lower(model, gf_as_ctl=args.method in ("auto", "bdd"), **model_kwargs(args))
         first = api.select_specs(lowered.model, args.spec)[0].name
     outputs = Outputs.for_model(lowered.model, force=args.force)
