@@ -2,6 +2,7 @@
 and `build --target python` without py_trees is a one-line error."""
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -36,11 +37,22 @@ def test_no_template_symlink_in_the_package():
 
 
 def test_wheel_contains_templates_and_renders(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps",
+    # built from a clean copy (no stale build/ in the checkout can leak in), without build
+    # isolation: the venv's setuptools + wheel (test extra) build it, offline
+    src = tmp_path / "src-copy"
+    src.mkdir()
+    for name in ("pyproject.toml", "setup.py", "MANIFEST.in", "README.md"):
+        shutil.copy2(ROOT / name, src / name)
+    skip = shutil.ignore_patterns("__pycache__", "*.egg-info", "*.pyc")
+    shutil.copytree(ROOT / "src", src / "src", ignore=skip)
+    shutil.copytree(ROOT / "smv_templates", src / "smv_templates")
+    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", str(src), "--no-deps", "--no-build-isolation",
                            "-q", "-w", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     (wheel,) = tmp_path.glob("btm_verify-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
+    modules = {str(p.relative_to(src / "src")) for p in (src / "src" / "btm_verify").rglob("*.py")}
+    assert {n for n in names if n.endswith(".py")} == modules  # every module, nothing stale
     for t in (ROOT / "smv_templates").glob("*.j2"):
         assert f"btm_verify/smv_templates/{t.name}" in names
     assert "btm_verify/py.typed" in names and "btm_verify/dsl/bt.lark" in names
