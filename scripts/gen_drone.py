@@ -6,7 +6,7 @@
     python scripts/gen_drone.py --generate dense 12  # a new dense 12x12 grid
     python scripts/gen_drone.py --generate sparse 30 --seed 7 --squares 8 --max-size 4
 
-The scenario (DESIGN.md, "The drone scenario"): a drone on an N x N grid flies
+The scenario (docs/drone-benchmarks.md, "The drone scenario"): a drone on an N x N grid flies
 to a destination; on arrival (or when the destination is an obstacle) a new
 destination is chosen nondeterministically, any cell of the grid. A controller
 picks the move; the drone flies 2 cells unless the collision monitor says that

@@ -520,7 +520,7 @@ def test_check_invariant_shortest_counterexample_replays():
 
 
 def test_interp_does_not_import_the_lowering():
-    """The oracle must not share code with what it checks (DESIGN.md dependency rules)."""
+    """The oracle must not share code with what it checks (docs/architecture.md dependency rules)."""
     import subprocess
     import sys
     code = ("import sys, btm_verify.interp, btm_verify.interp.render, btm_verify.commands.simulate\n"
