@@ -40,3 +40,10 @@ def test_files_named_in_the_docs_exist():
             if not any((base / rel).exists() for base in (ROOT, ROOT / "src" / "btm_verify")):
                 missing.append(f"{page.name}: {path}")
     assert missing == []
+
+
+def test_no_pointer_to_a_design_document_outside_the_repository():
+    assert not (ROOT / "DESIGN.md").exists()
+    files = [ROOT / "README.md", *(ROOT / "docs").glob("*.md"), *(ROOT / "src").rglob("*.py"),
+             *(ROOT / "scripts").glob("*.py")]
+    assert [str(f.relative_to(ROOT)) for f in files if "DESIGN.md" in f.read_text(encoding="utf-8")] == []
