@@ -38,6 +38,15 @@ class Name(A):
 
 
 @dataclass
+class QualName(A):
+    """`Enum.member`."""
+
+    enum: str
+    member: str
+    loc: Location
+
+
+@dataclass
 class Call(A):
     func: str
     args: list
@@ -143,6 +152,14 @@ class NamedT(A):
 
 
 @dataclass
+class SetT(A):
+    """An integer set domain `{10, 100}`."""
+
+    items: A  # SetE
+    loc: Location
+
+
+@dataclass
 class RangeT(A):
     lo: A
     hi: A
@@ -219,6 +236,7 @@ class CheckDecl(A):
     expr: A
     env: bool
     loc: Location
+    params: list = field(default_factory=list)  # a template `check near(d) = …`: [(name, loc)]
 
 
 @dataclass
@@ -226,6 +244,7 @@ class ActionDecl(A):
     name: str
     body: list
     loc: Location
+    params: list = field(default_factory=list)  # a template `action move(dx, dy) { … }`: [(name, loc)]
 
 
 @dataclass
@@ -358,6 +377,17 @@ class TBt(A):
 class TRef(A):
     name: str
     loc: Location
+
+
+@dataclass
+class TInstance(A):
+    """`go_right = move(1, 0)`: a node `name` made from the template leaf `template`."""
+
+    name: str
+    template: str
+    args: list
+    loc: Location
+    template_loc: Location
 
 
 @dataclass

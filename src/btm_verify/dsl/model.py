@@ -13,7 +13,7 @@ Conventions
 * Every `Expr` carries its `type` and, where it came from the file, `loc`.
 * Variable reads (`Var`) inside a tick mean "the latest stage": the value
   written by the last statement that ran before this read in this tick, or
-  the pre-tick value if none (DESIGN.md, tick semantics).
+  the pre-tick value if none (docs/interpreter.md, tick semantics).
 
 Tick semantics (one step of the transition system)
 --------------------------------------------------
@@ -38,20 +38,24 @@ from ..semantics import TICK_STATUSES, VERDICTS, ExprVisitor
 
 @dataclass(frozen=True)
 class IntType:
+    """Integers lo..hi; `sparse`, when set, is the exact sorted value set of an
+    integer set domain `x: {10, 100}` (lo/hi are then its least and greatest)."""
+
     lo: int
     hi: int
+    sparse: tuple | None = None
 
-    def values(self) -> range:
+    def values(self):
         """lo..hi as a lazy `range` (never materialised here; the checker keeps
-        every variable domain within `limits.MAX_DOMAIN` values)."""
-        return range(self.lo, self.hi + 1)
+        every variable domain within `limits.MAX_DOMAIN` values), or `sparse`."""
+        return self.sparse if self.sparse is not None else range(self.lo, self.hi + 1)
 
     @property
     def size(self) -> int:
-        return self.hi - self.lo + 1
+        return len(self.sparse) if self.sparse is not None else self.hi - self.lo + 1
 
     def __str__(self):
-        return f"{self.lo}..{self.hi}"
+        return f"{self.lo}..{self.hi}" if self.sparse is None else "{" + ", ".join(map(str, self.sparse)) + "}"
 
 
 @dataclass(frozen=True)
@@ -168,6 +172,22 @@ class InSet(Expr):
 
 
 @dataclass(frozen=True)
+class Stage(Expr):
+    """Only in specs: variable `name` at a stage of the tick taken from the
+    current state. `at` None: its value at the end of the tick (`after(x)`,
+    `x'`: the next state's value); `at` a node id: its value right after that
+    node's place in the tick (`after(x, n)`): the stages written by n and every
+    node ticked before it; when n is not ticked in this tick, the value at
+    that point anyway (what the nodes before it wrote). Without `after`, a
+    spec reads the value before the tick."""
+
+    name: str
+    type: Type
+    at: str | None = None
+    loc: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
 class TableCall(Expr):
     """Lookup `table(args...)`; see `Table`."""
 
@@ -229,6 +249,9 @@ class VariablesRead(ExprVisitor):
     def visit_NodeStatus(self, e):
         pass
 
+    def visit_Stage(self, e):  # a stage of the tick may be the pre-tick value: counted as read
+        self.vars.setdefault(e.name, Var(e.name, e.type, e.loc))
+
 
 def variables_read(*exprs) -> dict:
     """Variable name -> its first `Var`, over every expression (None ignored)."""
@@ -250,6 +273,10 @@ class Variable:
     (a nondeterministic initial state), which defaults to the whole domain.
     `init_choices` is a sequence in the domain's order: a lazy `range` when
     the values are one interval of integers, else a tuple.
+    `init_expr`, when set (`x: 0..9 = y`), is an initial constraint: x's
+    initial value is that expression over the initial values of the variables
+    it reads (then `init` is None and `init_choices` the whole domain; the
+    checker rejects cycles and values outside the domain).
     """
 
     name: str
@@ -258,6 +285,7 @@ class Variable:
     init: Union[int, bool, str, None]
     init_choices: tuple = ()
     loc: Location | None = field(default=None, compare=False)
+    init_expr: Expr | None = None
 
 
 @dataclass(frozen=True)
@@ -331,6 +359,20 @@ class Choose(Stmt):
     id: str
     var: str
     values: tuple  # or a range
+    choice: str
+    loc: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class ChooseExpr(Stmt):
+    """`var := any {e1, e2, …}` with expressions: a nondeterministic choice of
+    one option, fresh each tick. The choice `choice` takes an index
+    0..len(options)-1 (from outside, as for `Choose`); the value written is
+    that option evaluated on the current stages."""
+
+    id: str
+    var: str
+    options: tuple[Expr, ...]
     choice: str
     loc: Location | None = field(default=None, compare=False)
 

@@ -6,7 +6,7 @@ from lark import Token, v_args
 
 from ..errors import BtmError
 from .ast_nodes import (Name, Num, SAssign, SChoose, SIf, SMonitor, SReturn, SubtreeDecl,
-                        TBt, TComposite, TDecorator, TRef, TreeDecl)
+                        TBt, TComposite, TDecorator, TInstance, TRef, TreeDecl)
 from .grammar import op_word as _op
 
 
@@ -120,6 +120,49 @@ class BehaviourRules:
     def one_shot(self, meta, ch):
         policy = str(ch[0].children[0]) if len(ch) == 2 else None
         return TDecorator("one_shot", ch[-1], policy, self._loc(meta))
+
+    # ----- named decorators: `KIND NAME [arg] { child }` (and `repeat NAME INT child`)
+    def dchild(self, ch):
+        return ch[0]
+
+    @v_args(meta=True)
+    def inverter_named(self, meta, ch):
+        return TDecorator("inverter", ch[1], None, self._loc(meta), str(ch[0]))
+
+    @v_args(meta=True)
+    def force_named(self, meta, ch):
+        return TDecorator("force", ch[2], _op(ch[0]), self._loc(meta), str(ch[1]))
+
+    def _counted_named(self, kind, meta, ch):
+        d = self._counted(kind, meta, ch[1:])
+        d.name = str(ch[0])
+        return d
+
+    @v_args(meta=True)
+    def repeat_named(self, meta, ch):
+        return self._counted_named("repeat", meta, ch)
+
+    @v_args(meta=True)
+    def retry_named(self, meta, ch):
+        return self._counted_named("retry", meta, ch)
+
+    @v_args(meta=True)
+    def timeout_named(self, meta, ch):
+        return self._counted_named("timeout", meta, ch)
+
+    @v_args(meta=True)
+    def eternal_guard_named(self, meta, ch):
+        return TDecorator("eternal_guard", ch[2], Name(str(ch[1]), self._loc(ch[1])), self._loc(meta), str(ch[0]))
+
+    @v_args(meta=True)
+    def one_shot_named(self, meta, ch):
+        policy = str(ch[1].children[0]) if len(ch) == 3 else None
+        return TDecorator("one_shot", ch[-1], policy, self._loc(meta), str(ch[0]))
+
+    @v_args(meta=True)
+    def tinstance(self, meta, ch):
+        """`go_right = move(1, 0)`."""
+        return TInstance(str(ch[0]), str(ch[1]), list(ch[2:]), self._loc(ch[0]), self._loc(ch[1]))
 
     @v_args(meta=True)
     def tref(self, meta, ch):

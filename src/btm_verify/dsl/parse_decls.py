@@ -5,7 +5,7 @@ from __future__ import annotations
 from lark import Token, v_args
 
 from .ast_nodes import (ActionDecl, BoolT, CheckDecl, ConstDecl, DefineDecl, EnumDecl, ImportDecl,
-                        ModelHeader, MonitorLtl, MonitorNever, NamedT, Num, PrereqDecl, RangeT, SpecDecl,
+                        ModelHeader, MonitorLtl, MonitorNever, NamedT, Num, PrereqDecl, RangeT, SetT, SpecDecl,
                         TableDecl, UpdateDecl, VarDecl, ViewDecl)
 from .grammar import op_word as _op
 
@@ -54,6 +54,10 @@ class DeclRules:
     @v_args(meta=True)
     def named_type(self, meta, ch):
         return NamedT(str(ch[0]), self._loc(ch[0]))
+
+    @v_args(meta=True)
+    def set_type(self, meta, ch):
+        return SetT(ch[0], self._loc(meta))
 
     @v_args(meta=True)
     def range_type(self, meta, ch):
@@ -119,15 +123,18 @@ class DeclRules:
 
     @v_args(meta=True)
     def check_decl(self, meta, ch):
-        return CheckDecl(str(ch[0]), ch[1], False, self._loc(ch[0]))
+        return CheckDecl(str(ch[0]), ch[-1], False, self._loc(ch[0]), ch[1] if len(ch) == 3 else [])
 
     @v_args(meta=True)
     def env_check_decl(self, meta, ch):
-        return CheckDecl(str(ch[0]), ch[1], True, self._loc(ch[0]))
+        return CheckDecl(str(ch[0]), ch[-1], True, self._loc(ch[0]), ch[1] if len(ch) == 3 else [])
 
     @v_args(meta=True)
     def action_decl(self, meta, ch):
-        return ActionDecl(str(ch[0]), ch[1], self._loc(ch[0]))
+        return ActionDecl(str(ch[0]), ch[-1], self._loc(ch[0]), ch[1] if len(ch) == 3 else [])
+
+    def params(self, ch):
+        return [(str(t), self._loc(t)) for t in ch]
 
     @v_args(meta=True)
     def update_decl(self, meta, ch):

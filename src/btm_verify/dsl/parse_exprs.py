@@ -9,7 +9,7 @@ import re
 from lark import v_args
 
 from ..errors import BtmError
-from .ast_nodes import (Binop, BoolLit, Call, CaseE, InE, IteE, Name, NodeRef, Num, PathE, RangeE,
+from .ast_nodes import (Binop, BoolLit, Call, QualName, CaseE, InE, IteE, Name, NodeRef, Num, PathE, RangeE,
                         SetE, TupleE, Unop)
 from .grammar import op_word as _op
 
@@ -108,6 +108,17 @@ class ExprRules:
 
     def call_ref(self, ch):
         return NodeRef(str(ch[0]), str(ch[1]), self._loc(ch[0]))
+
+    def call_stage_ref(self, ch):
+        """`after(x, node@2)`: the node id as a Name argument."""
+        return Call(str(ch[0]), [ch[1], Name(str(ch[2]), self._loc(ch[2]))], self._loc(ch[0]))
+
+    def primed(self, ch):
+        """`x'` is `after(x)`."""
+        return Call("after", [Name(str(ch[0]), self._loc(ch[0]))], self._loc(ch[0]))
+
+    def qual_name(self, ch):
+        return QualName(str(ch[0]), str(ch[1]), self._loc(ch[0]))
 
     @v_args(meta=True)
     def tuple_e(self, meta, ch):

@@ -96,6 +96,15 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
                 raise EvalError(f"table {table.name} has no row for {key}", e.loc)
             return v
         return call
+    if isinstance(e, m.Stage):
+        key = stage_key(e)
+
+        def stage(vals, sts):
+            try:
+                return vals[key]
+            except KeyError:
+                raise InternalError(f"interpreter: stage {key!r} evaluated without its tick") from None
+        return stage
     if isinstance(e, m.NodeStatus):
         node, status = e.node, e.status
 
@@ -106,6 +115,11 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
             return s is not None if status == "active" else s == status
         return node_status
     raise InternalError(f"interpreter: cannot evaluate {type(e).__name__}")
+
+
+def stage_key(e: m.Stage) -> tuple:
+    """The key under which `Interpreter.holds` passes a stage's value (stages.py)."""
+    return ("@stage", e.name, e.at)
 
 
 def evaluate(e: m.Expr, values: dict, statuses: dict | None = None, tables: dict | None = None):

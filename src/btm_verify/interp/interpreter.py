@@ -36,6 +36,7 @@ from .events import (Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped
                      TickResult, Write)
 from ..semantics import Status
 from .expr import EvalError, compile_expr, in_domain
+from .stages import stage_values, stages_read
 from .state import State
 
 SUCCESS, FAILURE, RUNNING = Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value
@@ -118,6 +119,7 @@ class Interpreter:
         self.depth = {}
         self._depths(model.root, 0)
         self._fn_cache: dict[int, tuple] = {}
+        self._stage_cache: dict[int, tuple] = {}
 
         # memory-bearing nodes, in pre-order
         self.memory_nodes = [n for n in self.nodes if self._has_memory(n)]
@@ -266,13 +268,26 @@ class Interpreter:
 
     def holds(self, expr: m.Expr, state: State, tick_result: TickResult | None = None) -> bool:
         """Truth of a spec atom: variables read the pre-tick `state`,
-        `NodeStatus` reads ``tick_result.statuses`` ('active' = ticked)."""
-        sts = tick_result.statuses if tick_result is not None else None
-        return bool(self._fn(expr)(state._d, sts))
+        `NodeStatus` reads ``tick_result.statuses`` ('active' = ticked),
+        `Stage` (after(x), after(x, n)) the tick's stages (stages.py)."""
+        return bool(self.evaluate(expr, state, tick_result))
 
     def evaluate(self, expr: m.Expr, state: State, tick_result: TickResult | None = None):
         sts = tick_result.statuses if tick_result is not None else None
-        return self._fn(expr)(state._d, sts)
+        wanted = self._stage_keys(expr)
+        vals = state._d
+        if wanted:
+            if tick_result is None:
+                raise InternalError("a spec reading after(…) evaluated without its tick")
+            vals = {**vals, **stage_values(self, wanted, state, tick_result)}
+        return self._fn(expr)(vals, sts)
+
+    def _stage_keys(self, expr: m.Expr) -> tuple:
+        hit = self._stage_cache.get(id(expr))
+        if hit is None or hit[0] is not expr:
+            hit = (expr, stages_read(expr))
+            self._stage_cache[id(expr)] = hit
+        return hit[1]
 
     # ------------------------------------------------------------------ ticks
 

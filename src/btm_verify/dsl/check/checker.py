@@ -13,12 +13,14 @@ from .formulas import Formulas
 from .narrowing import Narrowing
 from .scopes import Scopes
 from .sets import Sets
+from .stages import Stages
 from .statements import Statements
 from .tables import Tables
 from .tree import Tree
 
 
-class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree):
+class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree,
+              Stages):
     """One checker run over one `ModelAst`; the parts are mixins sharing the
     state that `Scopes.__init__` sets up."""
 
@@ -105,7 +107,7 @@ class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formul
         # defines once (errors in unused defines), permissive context
         for d in self.ast.decls:
             if isinstance(d, P.DefineDecl):
-                self._expr(P.Name(d.name, d.loc), Ctx("a define", status=True))
+                self._expr(P.Name(d.name, d.loc), Ctx("a define", status=True, stages=True))
         return root, environment, prerequisite
 
     def _specs_and_views(self, parts: dict):

@@ -61,12 +61,13 @@ def _in_domain(value, t) -> bool:
 class Ctx:
     """Where an expression is: what it may read."""
 
-    def __init__(self, where: str, vars=True, env=True, status=False, const=False):
+    def __init__(self, where: str, vars=True, env=True, status=False, const=False, stages=False):
         self.where = where
         self.vars = vars
         self.env = env
         self.status = status
         self.const = const
+        self.stages = stages  # after(x) allowed (specs: check/stages.py)
 
 
 CONST_CTX = Ctx("a constant", vars=False, env=False)

@@ -61,6 +61,8 @@ class Expressions:
 
     def _e_Name(self, ast, ctx):
         name = ast.name
+        if self._params and name in self._params:  # a template's parameter (check/templates.py)
+            return self._param_value(name, ctx)
         d = self.decls.get(name)
         if d is None:
             if name in self.members:
@@ -86,6 +88,8 @@ class Expressions:
             if var.env and not ctx.env:
                 raise _err(f"environment variable '{name}' cannot be read in {ctx.where}", ast.loc,
                            "use an `env_check` to read environment variables")
+            if self._stage_at is not None:
+                return self._stage_var(var, ast.loc)
             return m.Var(name, var.type, ast.loc)
         if kind == "define":
             if name in self.define_busy:
@@ -106,6 +110,8 @@ class Expressions:
     def _e_Call(self, ast, ctx):
         f = ast.func
         args = ast.args
+        if f in ("after", "count") and self.decls.get(f, ("",))[0] != "table":  # check/stages.py
+            return self._e_after(ast, ctx) if f == "after" else self._e_count(ast, ctx)
         if f in ("min", "max"):
             if len(args) < 2:
                 raise _err(f"{f} needs at least two arguments", ast.loc)

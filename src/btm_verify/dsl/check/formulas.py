@@ -115,7 +115,7 @@ class Formulas:
         return m.MonitorDecl(d.name, None, atoms, str(path), d.loc)
 
     def _spec(self, s: P.SpecDecl) -> m.Spec:
-        ctx = Ctx(f"spec '{s.name}'", status=True)
+        ctx = Ctx(f"spec '{s.name}'", status=True, stages=True)
         if s.kind == "invariant":
             if self._has_temporal(s.formula):
                 raise _err("an invariant is a condition without temporal operators", s.formula.loc,

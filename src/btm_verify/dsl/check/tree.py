@@ -7,9 +7,10 @@ from ..limits import check_size
 from .btcpp import BtNodes
 from .common import Ctx, _err
 from .statements import _rename_stmts
+from .templates import Templates
 
 
-class Tree(BtNodes):
+class Tree(BtNodes, Templates):
     """Part of `Checker`: the `tree` declaration → the expanded `model.Node` tree."""
 
     def _tree(self, tree: P.TreeDecl, subtrees: dict) -> m.Node:
@@ -42,6 +43,8 @@ class Tree(BtNodes):
             return self._expand_decorator(t)
         if isinstance(t, P.TBt):
             return self._expand_bt(t, self._new_id(t.name))
+        if isinstance(t, P.TInstance):
+            return self._expand_instance(t)  # check/templates.py
         raise _err("expected a tree node", t.loc)
 
     def _expand_ref(self, t: P.TRef) -> m.Node:
@@ -54,7 +57,7 @@ class Tree(BtNodes):
             stack.append(t.name)
             node = self._expand(d.root)
             stack.pop()
-            if isinstance(d.root, P.TRef):  # a subtree that is just a leaf: alias its name
+            if node.name != t.name:  # a leaf, or a root with its own name: alias the subtree's name
                 self.node_ids.setdefault(t.name, []).append(node.id)
             return node
         nid = self._new_id(t.name)
@@ -180,21 +183,30 @@ class _Namer:
                 self.taken.add(n)
                 return n
 
+    def own(self, t, given) -> None:
+        """Keep a name the user wrote (also on a subtree's root, whose subtree
+        name then becomes an alias of it); else the subtree's name."""
+        if t.name is None:
+            t.name = given
+        elif t.name != given:
+            if t.name in self.taken:
+                raise _err(f"node name '{t.name}' is already used", t.loc, "rename the node")
+            self.taken.add(t.name)
+
     def name(self, t, given=None) -> None:
         if isinstance(t, (P.TComposite, P.TBt)):
-            if given:
-                t.name = given
-            elif t.name is None:
-                t.name = self.fresh(t.kind)
+            if given or t.name is not None:
+                self.own(t, given)
             else:
-                if t.name in self.taken:
-                    raise _err(f"node name '{t.name}' is already used", t.loc, "rename the node")
-                self.taken.add(t.name)
+                t.name = self.fresh(t.kind)
             for c in t.children:
                 self.name(c)
+        elif isinstance(t, P.TInstance):
+            self.own(t, given)
+            self.checker._template_decl(t.template, t.template_loc)
         elif isinstance(t, P.TDecorator):
-            if given:
-                t.name = given
+            if given or t.name is not None:
+                self.own(t, given)
             elif t.kind == "not" and isinstance(t.child, P.TRef):
                 base = f"not_{t.child.name}"
                 t.name = base if base not in self.taken else self.fresh(base + "_")
@@ -214,6 +226,9 @@ class _Namer:
         if d[0] not in _LEAF_KINDS:
             raise _err(f"'{t.name}' is a {d[0]}, not a node", t.loc,
                        "tree leaves are checks, env_checks, actions or subtrees")
+        if getattr(d[1], "params", None):
+            raise _err(f"{d[0]} '{t.name}' has parameters: use an instance of it", t.loc,
+                       f"write `NAME = {t.name}({', '.join(p for p, _ in d[1].params)})` in the tree")
         if d[0] != "subtree":
             if t.name in self.refs:
                 raise _err(f"node '{t.name}' is used twice (first at {self.refs[t.name]})", t.loc,
