@@ -31,7 +31,6 @@ from ...errors import InternalError
 from .. import analysis
 from ..provenance import Provenance
 from ..ts import TRUE, AuxVar, Const, IntT, Ref, TransitionSystem, VarInfo, domain, domain_size, refs, size
-from .btcpp import BtCpp
 from .expressions import Expressions
 from .monitors import Monitors
 from .nodes import Nodes
@@ -48,7 +47,7 @@ def lower(model: M.Model, monitors: dict, options: LowerOptions | None = None) -
     return _Lowerer(model, monitors, options or LowerOptions()).run()
 
 
-class _Lowerer(Stages, Symbols, Expressions, Nodes, BtCpp, Statements, Monitors, Specs):
+class _Lowerer(Stages, Symbols, Expressions, Nodes, Statements, Monitors, Specs):
     """The lowering of one model: the parts' mixins over one shared `Symbols` state."""
 
     def run(self) -> TransitionSystem:
