@@ -89,7 +89,8 @@ def _leaf_decl(n: INode, out: Imported, leaves: LeavesFile | None) -> None:
         bodies = leaves.bodies()
         chunk = bodies.get(n.name) or bodies.get(n.xml_id)
     ports = " ".join(n.comment)
-    out.add(f"# {n.category} {n.xml_id} at {Path(out.file).name}:{n.loc.line}" + (f": {ports}" if ports else ""),
+    body = f" (body from {leaves.file}:{chunk.line})" if chunk else ""
+    out.add(f"# {n.category} {n.xml_id} at {Path(out.file).name}:{n.loc.line}{body}" + (f": {ports}" if ports else ""),
             where)
     if chunk:
         out.add(renamed(chunk, n.name).rstrip("\n"), Location(leaves.file, chunk.line, 1))
@@ -154,7 +155,7 @@ def import_xml(path, nodes=(), leaves=None) -> Imported:
     lib = load_library(nodes)
     lib.add_root(root)
     side = read_leaves(leaves) if leaves else None
-    taken = (side.declared() if side else set()) | set(INTERFACE_NAMES) | {OUTCOME, LEAF_ENUM}
+    taken = ({c.name for c in side.others() if c.name} if side else set()) | set(INTERFACE_NAMES) | {OUTCOME, LEAF_ENUM}
     tr = Translator(trees, lib, str(path), Names(taken))
     top = tr.tree(main, Scope(), None)
     out = Imported(str(path))
@@ -182,7 +183,7 @@ def _prelude(tr: Translator, side: LeavesFile | None, out: Imported) -> None:
     out.add(f"enum {LEAF_ENUM} {{ {', '.join(ids) or 'none_'} }}  # the XML ID of each leaf (view btcpp)")
     out.add(f"blackboard {{ {OUTCOME}: Status = success }}  # the last nondeterministic leaf's status")
     _switch_vars(tr, side, out)
-    if side:
+    if side and side.others():
         out.add("")
         out.add(f"# from the leaves file {side.file}")
         for c in side.others():

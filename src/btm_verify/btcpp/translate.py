@@ -24,6 +24,8 @@ EXPLICIT_TAGS = ("Action", "Condition", "Decorator", "Control")  # <Action ID="X
 SUBTREE_TAGS = ("SubTree", "SubTreePlus")
 # attributes that are not ports; BT.CPP 4 scripting pre/post conditions are refused
 NOT_PORTS = {"ID", "name", "_uid", "_fullpath"}
+# Nav2 decorators that only write the blackboard and return the child's status
+PASS_THROUGH = ("GoalUpdater",)
 SCRIPT_ATTRS = {"_skipIf", "_successIf", "_failureIf", "_while", "_onSuccess", "_onFailure",
                 "_onHalted", "_post"}
 
@@ -131,6 +133,8 @@ class Translator:
         kind = V3_KINDS.get(tag, tag)
         if kind in KINDS:
             return self.bt_node(x, kind, scope)
+        if kind in PASS_THROUGH:
+            return self.pass_through(x, kind, scope)
         entry = self.library.get(tag)
         if entry is None:
             near = difflib.get_close_matches(tag, list(KINDS) + list(self.library.nodes), n=1)
@@ -177,6 +181,18 @@ class Translator:
             self._note_switch(n, x)
         return n
 
+    def pass_through(self, x: XNode, kind: str, scope: Scope) -> INode:
+        """A decorator that returns its child's status (GoalUpdater): a one-child
+        Sequence, which ticks, returns and halts exactly like it."""
+        if len(x.children) != 1:
+            raise BtmError(f"<{x.tag}> has {len(x.children)} children, needs exactly 1", x.loc,
+                           "a decorator takes one child")
+        n = INode("bt", self.names.for_node(x.attr("name"), kind), "Sequence", x.loc)
+        n.comment = [f"<{kind}> (passes its child's status through)"]
+        n.comment += [f'{k}="{scope.value(v, k)}"' for k, v in x.attrs.items() if k not in NOT_PORTS]
+        n.children = [self.node(x.children[0], scope)]
+        return n
+
     def port_value(self, x: XNode, kind: str, port: str, typ: str, text: str, scope: Scope) -> str:
         t = text.strip()
         if typ == VAR:
@@ -191,10 +207,12 @@ class Translator:
             try:
                 return str(int(t))
             except ValueError:
-                raise BtmError(f"port '{port}' of <{x.tag}> must be an integer, not '{t}'", x.loc) from None
+                raise BtmError(f"port '{port}' of <{x.tag}> must be an integer, not '{t}'", x.loc,
+                               f'write {port}="3"') from None
         if typ == BOOL:
             if t.lower() not in ("true", "false", "1", "0"):
-                raise BtmError(f"port '{port}' of <{x.tag}> must be true or false, not '{t}'", x.loc)
+                raise BtmError(f"port '{port}' of <{x.tag}> must be true or false, not '{t}'", x.loc,
+                               f'write {port}="true" or "false"')
             return "true" if _truthy(t) else "false"
         if typ == CASE:
             if t.lstrip("-").isdigit():
@@ -243,9 +261,9 @@ class Translator:
         auto = _truthy(x.attr("_autoremap")) or _truthy(x.attr("__shared_blackboard"))
         inner = Scope(scope, mapping, auto, sanitize(tree_id))
         sig = (tree_id, inner.signature())
+        if tree_id not in self.trees or tree_id in self._stack:
+            self.tree(tree_id, inner, x)  # raises the located error
         if sig not in self.subtrees:
-            if tree_id not in self.trees or tree_id in self._stack:
-                self.tree(tree_id, inner, x)  # raises the located error
             name = self.names.named(tree_id)
             decl = SubtreeDecl(name, tree_id, None, self.trees[tree_id].loc)
             self.subtrees[sig] = decl
