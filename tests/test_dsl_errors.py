@@ -33,8 +33,9 @@ CASES = {
     "undefined": (BASE.replace("x := 1", "x := y + 1"), (2, 17), "undefined name 'y'"),
     "undefined_suggests": (BASE.replace("x := 1", "x := xx"), (2, 17), "did you mean 'x'?"),
     "duplicate": (BASE + "check a = true\n", (4, 7), "'a' is already declared as an action at m.bt:2:8"),
-    "duplicate_member": ("enum A1 { l }\nenum B1 { l }\naction a { return success }\ntree a\n", (2, 11),
-                         "'l' is already declared"),
+    # members are scoped per enum (issue 13): the same member in two enums is ambiguous only unqualified
+    "duplicate_member": ("enum A1 { l }\nenum B1 { l }\nblackboard { q: bool = l == l }\naction a { return success }\ntree a\n",
+                         (3, 29), "'l' is a member of A1 and B1"),
     "type_mismatch": (BASE.replace("x := 1", "x := b"), (2, 17), "'x' is 0..3 but the value is a boolean"),
     "condition_type": (BASE.replace("x := 1", "if x { x := 1 }"), (2, 15), "expected a condition"),
     "compare_types": (BASE.replace("x := 1", "b := x == b"), (2, 17), "cannot compare"),

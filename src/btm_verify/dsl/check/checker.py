@@ -8,6 +8,7 @@ from .. import ast_nodes as P
 from .. import model as m
 from .common import Ctx, _err
 from .conditionals import Conditionals
+from .enums import Enums
 from .exprs import Expressions
 from .formulas import Formulas
 from .narrowing import Narrowing
@@ -20,7 +21,7 @@ from .tree import Tree
 
 
 class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree,
-              Stages):
+              Stages, Enums):
     """One checker run over one `ModelAst`; the parts are mixins sharing the
     state that `Scopes.__init__` sets up."""
 
@@ -43,8 +44,7 @@ class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formul
         for d in self.ast.decls:
             if isinstance(d, P.EnumDecl):
                 self._declare(d.name, "enum", d, d.loc)
-                for mem, loc in d.members:
-                    self._declare(mem, "enum member", d, loc)
+                self._declare_members(d)  # enums.py: members are scoped per enum
             elif isinstance(d, P.VarDecl):
                 self._declare(d.name, "environment variable" if d.env else "blackboard variable", d, d.loc)
             elif isinstance(d, P.CheckDecl):
@@ -65,8 +65,7 @@ class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formul
             if isinstance(d, P.EnumDecl):
                 t = m.EnumType(d.name, tuple(mem for mem, _ in d.members))
                 self.enums[d.name] = t
-                for mem, _ in d.members:
-                    self.members[mem] = t
+                self._enum_members(t)
         for d in decls:
             if isinstance(d, P.ConstDecl):
                 self._const(d.name, d.loc)

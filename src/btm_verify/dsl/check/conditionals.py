@@ -80,7 +80,7 @@ class Conditionals:
                     raise _err(f"a range cannot match {_tname(subject.type)}", it.loc)
                 boxes.append((col,))
                 continue
-            e = self._expr(it, CONST_CTX)
+            e = self._expr_for(it, CONST_CTX, subject.type)
             if not self._compatible(e.type, subject.type):
                 raise _err(f"case value is {_tname(e.type)} but the subject is "
                            f"{_tname(subject.type)}", it.loc)

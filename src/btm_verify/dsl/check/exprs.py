@@ -22,12 +22,13 @@ class Expressions:
     def _expr_for(self, ast, ctx, t) -> m.Expr:
         """Like _expr, with a better message for an unknown member of an expected enum."""
         if isinstance(ast, P.Name) and isinstance(t, m.EnumType) and ast.name not in self.decls \
-                and ast.name not in self.members:
+                and ast.name not in self.member_of:
             close = difflib.get_close_matches(ast.name, t.members, n=2, cutoff=0.5)
             raise _err(f"'{ast.name}' is not a member of {t.name}", ast.loc,
                        ("did you mean " + " or ".join(f"'{c}'" for c in close) + "?") if close
                        else f"{t.name} has: {', '.join(t.members)}")
-        return self._expr(ast, ctx)
+        with self._hinting(t):
+            return self._expr(ast, ctx)
 
     def _compatible(self, a, b) -> bool:
         return _kind(a) == _kind(b)
@@ -65,8 +66,8 @@ class Expressions:
             return self._param_value(name, ctx)
         d = self.decls.get(name)
         if d is None:
-            if name in self.members:
-                return m.Lit(name, self.members[name], ast.loc)
+            if name in self.member_of:  # enums.py
+                return m.Lit(name, self._member_type(name, ast.loc), ast.loc)
             raise self._undefined(name, ast.loc)
         kind = d[0]
         if kind == "enum member":
@@ -76,7 +77,7 @@ class Expressions:
             if isinstance(v, tuple):
                 raise _err(f"'{name}' is a set; it can only be used after `in` or `any`", ast.loc,
                            f"write e.g. `(x, y) in {name}`")
-            t = self.members[v] if isinstance(v, str) else _value_type(v)
+            t = (self.const_types.get(name) or self.members[v]) if isinstance(v, str) else _value_type(v)
             return m.Lit(v, t, ast.loc)
         if kind.endswith("variable"):
             if not ctx.vars:
@@ -217,7 +218,14 @@ class Expressions:
             a, b = self._bool(ast.left, ctx), self._bool(ast.right, ctx)
             return self._binary(op, a, b, ast.loc)
         if op in ("==", "!="):
-            a, b = self._expr(ast.left, ctx), self._expr(ast.right, ctx)
+            if self._ambiguous_member(ast.left):  # type the other side first (enums.py)
+                b = self._expr(ast.right, ctx)
+                with self._hinting(b.type):
+                    a = self._expr(ast.left, ctx)
+            else:
+                a = self._expr(ast.left, ctx)
+                with self._hinting(a.type):
+                    b = self._expr(ast.right, ctx)
             if isinstance(a.type, m.TupleType) or isinstance(b.type, m.TupleType) or \
                     not self._compatible(a.type, b.type):
                 raise _err(f"cannot compare {_tname(a.type)} with {_tname(b.type)}", ast.loc,

@@ -28,10 +28,14 @@ class Scopes:
         self.consts: dict = {}  # name -> value (int|bool|str|('set', frozenset, arity, kinds))
         self.const_busy: set = set()
         self.enums: dict = {"Status": m.STATUS, "Verdict": m.VERDICT}
-        self.members: dict = {}  # member -> EnumType
+        self.members: dict = {}  # member -> EnumType (the first enum that has it)
+        self.member_of: dict = {}  # member -> every enum that has it (enums.py)
+        self.member_decl: dict = {}  # member of a user enum -> (enum name, loc)
+        self.const_types: dict = {}  # enum-valued constant -> its EnumType
         for t in (m.STATUS, m.VERDICT):
             for mem in t.members:
                 self.members[mem] = t
+                self.member_of[mem] = (t,)
         self.variables: dict = {}
         self.define_busy: list = []
         self.tables: dict = {}
@@ -49,9 +53,12 @@ class Scopes:
         if name in RESERVED:
             raise _err(f"'{name}' is a built-in name and cannot be declared", loc,
                        "choose another name")
-        if name in self.members and name not in self.decls:
+        if name in self.members and name not in self.decls and name not in self.member_decl:
             raise _err(f"'{name}' is already a member of the built-in enum "
                        f"{self.members[name].name}", loc, "choose another name")
+        if name in self.member_decl:
+            enum, at = self.member_decl[name]
+            raise _err(f"'{name}' is already a member of enum {enum} at {at}", loc, "rename one of them")
         if name in self.decls:
             prev = self.decls[name]
             raise _err(f"'{name}' is already declared as {_a(prev[0])} at {prev[2]}", loc,
@@ -89,6 +96,8 @@ class Scopes:
                 raise _err(f"constant '{name}' is not a constant value", d.value.loc,
                            "a constant may only use numbers, enum members and other constants")
             value = e.value
+            if isinstance(e.type, m.EnumType):
+                self.const_types[name] = e.type
         self.const_busy.discard(name)
         self.consts[name] = value
         return value
@@ -152,7 +161,8 @@ class Scopes:
         """The values of a set for `any`, in the domain's order: a `range` when
         they are one interval of integers, else a tuple. Every value must be
         in the domain `t`; nothing is enumerated beyond the domain."""
-        members, arity, kinds = self._set(ast)
+        with self._hinting(t):
+            members, arity, kinds = self._set(ast)
         if arity not in (None, 1):
             raise _err(f"{what}: a set of {arity}-tuples", ast.loc, "give a set of single values")
         if not len(members):

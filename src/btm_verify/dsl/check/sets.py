@@ -67,7 +67,8 @@ class Sets:
                        "write a set {a, b, …}, a range lo..hi or the name of a set constant")
         v = self._const(ast.name, ast.loc)
         if not (isinstance(v, tuple) and v[0] == "set"):
-            kind = _kind(_value_type(v)) if not isinstance(v, str) else self.members[v].name
+            kind = _kind(_value_type(v)) if not isinstance(v, str) else \
+                (self.const_types.get(ast.name) or self.members[v]).name
             return ValueSet.of({(v,)}, 1), 1, (kind,)
         return v[1], v[2], v[3]
 
@@ -89,7 +90,9 @@ class Sets:
             if isinstance(it, P.RangeE):
                 raise _err("a range on the left of `in`", it.loc, "ranges go on the right of `in`")
             es.append(self._expr(it, ctx))
-        members, arity, kinds = self._set(ast.rhs)
+        hints = [e.type for e in es if isinstance(e.type, m.EnumType)]
+        with self._hinting(hints[0] if len(hints) == 1 else None):  # enums.py
+            members, arity, kinds = self._set(ast.rhs)
         if arity is not None and arity != len(es):
             raise _err(f"`in` compares a {len(es)}-tuple with a set of {arity}-tuples", ast.loc,
                        "the tuple on the left needs as many components as the set's elements")
