@@ -3,7 +3,6 @@ never over an input of the run, never two outputs on one path, never over a file
 btm-verify did not write (unless --force), every OS error one line with exit 2."""
 from __future__ import annotations
 
-import re
 import shutil
 from pathlib import Path
 
@@ -11,10 +10,20 @@ import pytest
 
 from btm_verify.cli import build_parser, main
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "models" / "examples"
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "models" / "examples"
+FIXTURES = ROOT / "tests" / "fixtures"
+NAV2_NODES = ROOT / "src" / "btm_verify" / "btcpp" / "data" / "nav2_tree_nodes.xml"
 MODEL_COMMANDS = ("check", "smv", "simulate", "monitor", "build")
 NOT_OUTPUTS = {"translator_path", "cache_dir"}  # an input binary; the campaign's own result cache
-OUTPUT_METAVAR = re.compile(r"^(PATH|DIR|[\w-]*\.\w+)$")  # PATH, DIR, OUT.smv, REPORT.html, ...
+OUTPUT_DESTS = {"output", "json", "html", "junit", "emit_smv", "provenance"}
+
+
+def is_output(action) -> bool:
+    """An option that names a file or folder to write: by its name, or a PATH / DIR metavar."""
+    if not action.option_strings or action.nargs == 0 or action.dest in NOT_OUTPUTS:
+        return False
+    return action.dest in OUTPUT_DESTS or action.metavar in ("PATH", "DIR")
 
 
 def _subparsers():
@@ -29,9 +38,7 @@ def output_options(commands=MODEL_COMMANDS) -> list[tuple[str, str, bool]]:
     found = []
     for cmd in commands:
         for action in _subparsers()[cmd]._actions:
-            if not action.option_strings or action.dest in NOT_OUTPUTS or action.nargs == 0:
-                continue
-            if OUTPUT_METAVAR.match(str(action.metavar or "")):
+            if is_output(action):
                 found.append((cmd, action.option_strings[-1], action.metavar == "DIR"))
     return found
 
@@ -181,7 +188,7 @@ def test_build_into_a_fresh_folder_and_again(models, tmp_path, capsys):
     capsys.readouterr()
 
 
-OTHER_COMMANDS = ("replay", "matrix")
+OTHER_COMMANDS = ("replay", "matrix", "import", "export")
 
 
 def test_every_command_with_outputs_is_walked():
@@ -220,3 +227,35 @@ def test_matrix_outputs_never_write_over_the_plan_or_its_models(option, models, 
     files = [plan, models / "never_claim.bt", models / "no_reversal.never"]
     for target in files:
         _assert_refused(["matrix", str(plan), "--serial", "--no-cache", option, str(target)], files, capsys)
+
+
+@pytest.mark.parametrize("option", [o for c, o, _ in output_options(("import",))])
+def test_import_outputs_never_write_over_the_xml_or_its_libraries(option, models, capsys):
+    xml, nodes = models / "tree.xml", models / "nodes.xml"
+    shutil.copy(FIXTURES / "nav2_bts" / "follow_point.xml", xml)
+    shutil.copy(NAV2_NODES, nodes)
+    files = [xml, nodes]
+    for target in files:
+        _assert_refused(["import", str(xml), "--nodes", str(nodes), option, str(target)], files, capsys)
+
+
+@pytest.mark.parametrize("option", [o for c, o, _ in output_options(("export",))])
+def test_export_outputs_never_write_over_the_model(option, models, capsys):
+    xml, bt = models / "tree.xml", models / "tree.bt"
+    shutil.copy(FIXTURES / "nav2_bts" / "follow_point.xml", xml)
+    assert main(["import", str(xml), "-o", str(bt)]) == 0
+    capsys.readouterr()
+    for model in (bt, xml):  # a .bt model, and an XML tree imported on the fly
+        _assert_refused(["export", str(model), option, str(model)], [xml, bt], capsys)
+
+
+def test_check_outputs_never_write_over_its_spec_and_xml_files(models, tmp_path, capsys):
+    specs = models / "extra.spec"
+    specs.write_text("spec trivially = invariant true\n")
+    xml, nodes = models / "tree.xml", models / "nodes.xml"
+    shutil.copy(FIXTURES / "nav2_bts" / "follow_point.xml", xml)
+    shutil.copy(NAV2_NODES, nodes)
+    for model, extra, target in [(models / "design_drone.bt", ["--specs", str(specs)], specs),
+                                 (xml, ["--nodes", str(nodes), "--specs", str(specs)], nodes),
+                                 (xml, ["--nodes", str(nodes), "--specs", str(specs)], xml)]:
+        _assert_refused(["check", str(model), *extra, "--emit-smv", str(target)], [specs, nodes, xml], capsys)

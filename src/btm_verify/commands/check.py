@@ -58,7 +58,8 @@ def run(args) -> int:
         model = api.load(args.file, spec_files=args.specs, **xml_opts) if args.specs or xml_opts else args.file
         lowered = api.lower(model, gf_as_ctl=args.method in ("auto", "bdd"), **model_kwargs(args))
         first = api.select_specs(lowered.model, args.spec)[0].name
-    outputs = Outputs.for_model(lowered.model, force=args.force)
+    given = [args.file, *args.specs, *args.nodes, args.leaves]  # the XML import's files too
+    outputs = Outputs.for_model(lowered.model, inputs=given, force=args.force)
     smv_out = outputs.file(args.emit_smv, "--emit-smv") if args.emit_smv else None
     json_out = outputs.file(args.json, "--json") if args.json else None
     html_out = outputs.file(args.html, "--html") if args.html else None
