@@ -66,6 +66,9 @@ class _Printer(ExprVisitor):
     def visit_NodeStatus(self, e):
         return f"{e.status}({e.node})"
 
+    def visit_Stage(self, e):
+        return f"after({e.name})" if e.at is None else f"after({e.name}, {e.at})"
+
 
 _PRINTER = _Printer()
 

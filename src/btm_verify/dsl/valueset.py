@@ -18,6 +18,7 @@ from collections.abc import Set
 from dataclasses import dataclass
 from typing import Iterable, Iterator
 
+from ..errors import InternalError
 from ..semantics import is_int
 
 SMALL = 1024
@@ -127,39 +128,31 @@ def box_values(box: tuple) -> Iterator[tuple]:
 
 
 class ValueSet(Set):
-    """A finite set of `arity`-tuples (arity None: the empty set `{}`)."""
+    """A finite set of `arity`-tuples (arity None: the empty set `{}`).
 
-    __slots__ = ("arity", "points", "boxes", "_len", "_hash")
+    Built lazily: `cover` (boxes as written, overlaps allowed) and
+    `cover_points` (explicit tuples) are kept as given, and the set is their
+    union. The normal form (`points`, `boxes`) is computed only when needed
+    (len, iteration, equality, hashing, membership), so clipping a set of
+    50 000 written boxes to a variable's range costs one pass over the boxes."""
 
-    def __init__(self, arity, points: frozenset = frozenset(), boxes: tuple = ()):
+    __slots__ = ("arity", "cover", "cover_points", "_norm", "_len", "_hash", "_hull")
+
+    def __init__(self, arity, cover: tuple = (), cover_points: frozenset = frozenset()):
         self.arity = arity
-        self.points = points
-        self.boxes = boxes
-        self._len = len(points) + sum(box_size(b) for b in boxes)
+        self.cover = tuple(cover)
+        self.cover_points = frozenset(cover_points)
+        self._norm = None
+        self._len = None
         self._hash = None
+        self._hull = None
 
     # ----- building
 
     @classmethod
     def build(cls, arity, boxes: Iterable[tuple] = (), points: Iterable[tuple] = ()) -> "ValueSet":
-        """The union of `boxes` and `points` (any overlaps), normalised."""
-        pts = set(points)
-        bigs: list = []
-        for b in boxes:
-            if box_size(b) <= SMALL:
-                pts.update(box_values(b))
-                continue
-            pieces = [b]
-            for e in bigs:
-                pieces = [q for p in pieces for q in box_minus(p, e)]
-            for p in pieces:
-                if box_size(p) <= SMALL:
-                    pts.update(box_values(p))
-                else:
-                    bigs.append(p)
-        if bigs:
-            pts = {t for t in pts if not any(box_contains(b, t) for b in bigs)}
-        return cls(arity, frozenset(pts), tuple(bigs))
+        """The union of `boxes` and `points` (any overlaps)."""
+        return cls(arity, tuple(boxes), frozenset(points))
 
     @classmethod
     def of(cls, values: Iterable[tuple], arity=None) -> "ValueSet":
@@ -167,57 +160,99 @@ class ValueSet(Set):
         pts = frozenset(values)
         if arity is None and pts:
             arity = len(next(iter(pts)))
-        return cls(arity, pts, ())
+        return cls(arity, (), pts)
+
+    def _normal(self):
+        """(points, boxes): boxes pairwise disjoint, each of more than SMALL
+        values, and disjoint from the points; smaller boxes are enumerated."""
+        if self._norm is None:
+            pts = set(self.cover_points)
+            bigs: list = []
+            for b in self.cover:
+                if box_size(b) <= SMALL:
+                    pts.update(box_values(b))
+                    continue
+                pieces = [b]
+                for e in bigs:
+                    pieces = [q for p in pieces for q in box_minus(p, e)]
+                for p in pieces:
+                    if box_size(p) <= SMALL:
+                        pts.update(box_values(p))
+                    else:
+                        bigs.append(p)
+            if bigs:
+                pts = {t for t in pts if not any(box_contains(b, t) for b in bigs)}
+            self._norm = (frozenset(pts), tuple(bigs))
+        return self._norm
+
+    @property
+    def points(self) -> frozenset:
+        return self._normal()[0]
+
+    @property
+    def boxes(self) -> tuple:
+        return self._normal()[1]
+
+    def hull(self):
+        """One box containing every member (per column: the span of the ints,
+        or the frozenset of the other values), or None for the empty set."""
+        if self._hull is None and (self.cover or self.cover_points):
+            cols = []
+            for i in range(self.arity):
+                col = [b[i] for b in self.cover]
+                vals = [t[i] for t in self.cover_points]
+                if all(isinstance(c, Span) for c in col) and all(is_int(v) for v in vals):
+                    cols.append(Span(min([c.lo for c in col] + vals), max([c.hi for c in col] + vals)))
+                elif not any(isinstance(c, Span) for c in col):
+                    cols.append(frozenset(vals).union(*col))
+                else:  # the checker rejects such sets before
+                    raise InternalError("a set column mixes integers and other values")
+            self._hull = tuple(cols)
+        return self._hull
 
     def meet_box(self, box: tuple) -> "ValueSet":
         """The members inside `box` (one column per component)."""
-        pts = [t for t in self.points if box_contains(box, t)]
-        parts = [m for b in self.boxes if (m := box_meet(b, box)) is not None]
-        return ValueSet.build(self.arity, parts, pts)
+        hull = self.hull()
+        if hull is None or _col_within(hull, box):
+            return self
+        pts = [t for t in self.cover_points if box_contains(box, t)]
+        parts = [m for b in self.cover if (m := box_meet(b, box)) is not None]
+        return ValueSet(self.arity, tuple(parts), frozenset(pts))
 
     def union(self, other: "ValueSet") -> "ValueSet":
-        return ValueSet.build(self.arity if self.arity is not None else other.arity,
-                              self.boxes + other.boxes, self.points | other.points)
+        return ValueSet(self.arity if self.arity is not None else other.arity,
+                        self.cover + other.cover, self.cover_points | other.cover_points)
+
+    def size_bound(self) -> int:
+        """At least len(self), computed without normalising (overlaps count twice)."""
+        return len(self.cover_points) + sum(box_size(b) for b in self.cover)
 
     # ----- queries
 
     def __len__(self) -> int:
+        if self._len is None:
+            points, boxes = self._normal()
+            self._len = len(points) + sum(box_size(b) for b in boxes)
         return self._len
 
     def __contains__(self, t) -> bool:
-        if t in self.points:
+        points, boxes = self._normal()
+        if t in points:
             return True
-        return isinstance(t, tuple) and any(box_contains(b, t) for b in self.boxes)
+        return isinstance(t, tuple) and any(box_contains(b, t) for b in boxes)
 
     def __iter__(self) -> Iterator[tuple]:
-        yield from self.points
-        for b in self.boxes:
+        points, boxes = self._normal()
+        yield from points
+        for b in boxes:
             yield from box_values(b)
 
     def as_span(self):
         """(lo, hi) if this is a set of single integers forming one interval, else None."""
-        if self.arity != 1 or not self._len:
+        hull = self.hull()
+        if self.arity != 1 or hull is None or not isinstance(hull[0], Span):
             return None
-        los = [b[0].lo for b in self.boxes if isinstance(b[0], Span)]
-        his = [b[0].hi for b in self.boxes if isinstance(b[0], Span)]
-        vals = [t[0] for t in self.points]
-        if not all(is_int(v) for v in vals) or len(los) != len(self.boxes):
-            return None
-        lo, hi = min(los + vals), max(his + vals)
-        return (lo, hi) if hi - lo + 1 == self._len else None
-
-    def column_values(self, i: int) -> Iterator:
-        """The distinct values of component i, in no particular order (enumerates spans)."""
-        seen = set()
-        for t in self.points:
-            if t[i] not in seen:
-                seen.add(t[i])
-                yield t[i]
-        for b in self.boxes:
-            for v in b[i]:
-                if v not in seen:
-                    seen.add(v)
-                    yield v
+        return (hull[0].lo, hull[0].hi) if len(self) == len(hull[0]) else None
 
     @classmethod
     def _from_iterable(cls, it):
@@ -237,9 +272,25 @@ class ValueSet(Set):
 
     def __hash__(self) -> int:
         if self._hash is None:
-            self._hash = hash(frozenset(self)) if self._len <= _HASH_ENUM else \
+            self._hash = hash(frozenset(self)) if len(self) <= _HASH_ENUM else \
                 hash((self.points, frozenset(self.boxes)))
         return self._hash
 
     def __repr__(self) -> str:
-        return f"ValueSet(arity={self.arity}, points={set(self.points) or '{}'}, boxes={list(self.boxes)})"
+        return f"ValueSet(arity={self.arity}, cover={list(self.cover)}, cover_points={set(self.cover_points) or '{}'})"
+
+
+def value_col(v):
+    """One value as a column."""
+    return Span(v, v) if is_int(v) else frozenset({v})
+
+
+def _col_within(box: tuple, outer: tuple) -> bool:
+    """Every tuple of `box` lies in `outer`."""
+    for c, o in zip(box, outer):
+        if isinstance(c, Span):
+            if not (isinstance(o, Span) and o.lo <= c.lo and c.hi <= o.hi):
+                return False
+        elif not all(v in o for v in c):
+            return False
+    return True

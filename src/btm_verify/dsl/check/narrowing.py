@@ -104,12 +104,11 @@ def facts(cond: m.Expr, truth: bool, interval):
 
 def _hull(members):
     """(min, max) of a set of 1-tuples of integers, or None when empty."""
-    if hasattr(members, "boxes"):
-        los = [t[0] for t in members.points] + [b[0].lo for b in members.boxes]
-        his = [t[0] for t in members.points] + [b[0].hi for b in members.boxes]
-    else:
-        los = his = [t[0] for t in members]
-    return (min(los), max(his)) if los else None
+    if hasattr(members, "hull"):
+        hull = members.hull()
+        return (hull[0].lo, hull[0].hi) if hull is not None else None
+    vals = [t[0] for t in members]
+    return (min(vals), max(vals)) if vals else None
 
 
 class Narrowing:

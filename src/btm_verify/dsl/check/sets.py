@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from .. import ast_nodes as P
 from .. import model as m
-from ..limits import check_size
+from ..limits import MAX_DOMAIN, check_int, check_size
 from ..valueset import Span, ValueSet
 from .common import CONST_CTX, _err, _kind, _tname, _value_type, type_column, value_column
 
@@ -14,6 +14,8 @@ class Sets:
     def _set_column(self, item):
         """One tuple component (a constant or a range) → (column, kind): a `Span`
         for integers, a one-value frozenset otherwise."""
+        if isinstance(item, P.Num):  # the common case, kept fast (sets of 100 000 numbers)
+            return Span(check_int(item.value, item.loc, "the number"), item.value), "int"
         if isinstance(item, P.RangeE):
             lo = self._const_int(item.lo, "a range bound")
             hi = self._const_int(item.hi, "a range bound")
@@ -39,8 +41,8 @@ class Sets:
             if isinstance(item, P.Name) and self.decls.get(item.name, ("",))[0] == "constant" and \
                     isinstance(self._const(item.name, item.loc), tuple):
                 sub, a, k = self._set(item)
-                boxes.extend(sub.boxes)
-                points.extend(sub.points)
+                boxes.extend(sub.cover)
+                points.extend(sub.cover_points)
             else:
                 cols = [self._set_column(c) for c in (item.items if isinstance(item, P.TupleE) else [item])]
                 a, k = len(cols), tuple(c[1] for c in cols)
@@ -76,7 +78,8 @@ class Sets:
         """The members that values of `types` (one per component) can equal; at
         most MAX_DOMAIN of them (the engines enumerate them)."""
         clipped = members.meet_box(tuple(type_column(t) for t in types))
-        check_size(len(clipped), loc, what)
+        if clipped.size_bound() > MAX_DOMAIN:  # else no need to count exactly
+            check_size(len(clipped), loc, what)
         return clipped
 
     def _e_TupleE(self, ast, ctx):
