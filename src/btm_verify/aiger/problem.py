@@ -24,6 +24,9 @@ from .witness import parse_witness
 class AigerProblem:
     def __init__(self, ts: TransitionSystem, smv_path=None):
         t0 = time.monotonic()
+        if ts.inits:
+            raise EngineError("the AIGER encoding (ABC) has no initial constraints, which `x: T = y` "
+                              "(an initial value reading a variable) needs; check this model with --engine nusmv")
         self.ts = ts
         self.smv_path = smv_path  # the same model as .smv (the portfolio's BDD side reads it)
         self.blaster = Blaster(ts)

@@ -136,6 +136,8 @@ class Interpreter:
                 if prev is not None and prev != tuple(s.values):
                     raise InternalError(f"interpreter: choice {s.choice!r} declared twice")
                 self._choice_domains[s.choice] = tuple(s.values)
+            if isinstance(s, m.ChooseExpr):  # the choice is an option index
+                self._choice_domains[s.choice] = tuple(range(len(s.options)))
             if isinstance(s, m.Return) and any(s is x for x in env_stmts):
                 raise InternalError("interpreter: `return` in the environment")
         for name in used_monitors:
@@ -226,16 +228,35 @@ class Interpreter:
         return tuple((name, self.monitor_objs[name].initial) for name in self.monitor_names)
 
     def initial_states(self) -> Iterator[State]:
-        """Every initial state (the product of the variables' initial values)."""
+        """Every initial state: the product of the initial values of the
+        variables without `init_expr`; each variable with one then takes its
+        expression's value on those (in dependency order)."""
         doms = self.init_domains()
         mem, mon = self._default_memory(), self._initial_monitors()
-        for combo in itertools.product(*(doms[n] for n in self.var_names)):
-            yield State(tuple(zip(self.var_names, combo)), mem, mon)
+        free = [n for n in self.var_names if self.model.variables[n].init_expr is None]
+        for combo in itertools.product(*(doms[n] for n in free)):
+            yield State(self._initial_values(dict(zip(free, combo))), mem, mon)
 
     def random_initial_state(self, rng: _random.Random) -> State:
         doms = self.init_domains()
-        vals = tuple((n, rng.choice(doms[n])) for n in self.var_names)
-        return State(vals, self._default_memory(), self._initial_monitors())
+        free = {n: rng.choice(doms[n]) for n in self.var_names if self.model.variables[n].init_expr is None}
+        return State(self._initial_values(free), self._default_memory(), self._initial_monitors())
+
+    def _initial_values(self, vals: dict) -> tuple:
+        """Complete `vals` with the variables whose initial value is an expression."""
+        pending = [n for n in self.var_names if n not in vals]
+        while pending:
+            ready = [n for n in pending
+                     if set(m.variables_read(self.model.variables[n].init_expr)) <= set(vals)]
+            if not ready:
+                raise InternalError(f"interpreter: initial values of {pending} depend on each other")
+            for n in ready:
+                v = self._fn(self.model.variables[n].init_expr)(vals, None)
+                if not in_domain(self.var_types[n], v):
+                    raise EvalError(f"the initial value {v!r} of {n} is outside its domain {self.var_types[n]}")
+                vals[n] = v
+            pending = [n for n in pending if n not in vals]
+        return tuple((n, vals[n]) for n in self.var_names)
 
     def make_state(self, values: Mapping, memory: Mapping | None = None,
                    monitors: Mapping | None = None) -> State:
@@ -496,6 +517,13 @@ class Interpreter:
                 t.used[s.choice] = v
                 t.events.append(Choice(s.choice, v, node, s.id))
                 self._write(t, s.var, v, node, s)
+            elif isinstance(s, m.ChooseExpr):
+                k = t.choices[s.choice]
+                if k not in range(len(s.options)):
+                    raise BtmError(f"choice {s.choice!r}: {k!r} is not an option index 0..{len(s.options) - 1}")
+                t.used[s.choice] = k
+                t.events.append(Choice(s.choice, k, node, s.id))
+                self._write(t, s.var, self._fn(s.options[k])(t.values, None), node, s)
             elif isinstance(s, m.If):
                 branch = s.then if self._fn(s.cond)(t.values, None) else s.other
                 self._body(branch, node, t)

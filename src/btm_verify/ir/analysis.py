@@ -194,6 +194,11 @@ def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
             elif isinstance(s, M.Choose):
                 must = must | {s.var}
                 written.add(s.var)
+            elif isinstance(s, M.ChooseExpr):
+                for o in s.options:
+                    check(o, must)
+                must = must | {s.var}
+                written.add(s.var)
             elif isinstance(s, M.If):
                 check(s.cond, must)
                 must = stmts(s.then, must) & stmts(s.other, must)
@@ -250,6 +255,9 @@ def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
     for v in model.variables:
         if v not in m:
             live.add(v)
+    for v in model.variables.values():  # an initial constraint reads the initial values
+        if v.init_expr is not None:
+            live |= expr_vars(v.init_expr)
     for spec in model.specs.values():
         if spec.expr is not None:
             live |= expr_vars(spec.expr)

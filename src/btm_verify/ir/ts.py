@@ -501,6 +501,7 @@ class TransitionSystem:
     aux_vars: list = field(default_factory=list)
     defines: list = field(default_factory=list)  # topologically ordered
     invars: list = field(default_factory=list)  # extra INVAR expressions
+    inits: list = field(default_factory=list)  # INIT constraints (initial values that read variables)
     specs: list = field(default_factory=list)  # Property
     modules: list = field(default_factory=list)  # ModuleDef
     instances: list = field(default_factory=list)  # Instance

@@ -195,12 +195,16 @@ class _Gen:
 
 
 def _domain(t) -> tuple:
-    if isinstance(t, m.IntType):
+    if isinstance(t, m.IntType) and t.sparse is None:
         return ("int", t.lo, t.hi)
     return ("set", tuple(t.values()))
 
 
 def generate_tree_module(model: m.Model, monitors: dict) -> str:
+    for v in model.variables.values():
+        if v.init_expr is not None:
+            raise BtmError(f"the py_trees build has no initial constraint for '{v.name}' "
+                           "(its initial value reads a variable)", v.loc, "give it a constant or `any` initial value")
     g = _Gen(model, monitors)
     root = g.node(model.root, "    ")
     env = g.body(model.environment, "    ") or ["    pass"]

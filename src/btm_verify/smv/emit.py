@@ -170,6 +170,7 @@ def render(ts: TransitionSystem) -> str:
             assigns.append(f"next({v.name}) := {pr(v.next, top=True)};")
     invars = [f"{a.name} = {pr(a.expr)}" for a in ts.aux_vars]
     invars += [pr(e) for e in ts.invars]
+    inits = [pr(e) for e in ts.inits]
     kw = {"invariant": "INVARSPEC", "ltl": "LTLSPEC", "ctl": "SPEC"}
     specs = [{"keyword": kw[p.kind], "name": p.name, "expr": pr(p.expr, top=True), "comment": p.comment}
              for p in ts.specs]
@@ -188,6 +189,7 @@ def render(ts: TransitionSystem) -> str:
         defines=[{"name": d.name, "expr": pr(d.expr, top=True), "comment": d.comment} for d in ts.defines],
         assigns=assigns,
         invars=invars,
+        inits=inits,
         specs=specs,
     )
 

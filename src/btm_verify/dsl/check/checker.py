@@ -10,7 +10,9 @@ from .common import Ctx, _err
 from .conditionals import Conditionals
 from .enums import Enums
 from .exprs import Expressions
+from .choose_exprs import ChooseExprs
 from .formulas import Formulas
+from .initial import Initial
 from .narrowing import Narrowing
 from .scopes import Scopes
 from .sets import Sets
@@ -21,7 +23,7 @@ from .tree import Tree
 
 
 class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formulas, Statements, Tree,
-              Stages, Enums):
+              Stages, Enums, Initial, ChooseExprs):
     """One checker run over one `ModelAst`; the parts are mixins sharing the
     state that `Scopes.__init__` sets up."""
 
@@ -69,9 +71,7 @@ class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formul
         for d in decls:
             if isinstance(d, P.ConstDecl):
                 self._const(d.name, d.loc)
-        for d in decls:
-            if isinstance(d, P.VarDecl):
-                self.variables[d.name] = self._variable(d)
+        self._declare_variables(decls)  # initial.py: initial values may read variables
         for d in decls:
             if isinstance(d, P.TableDecl):
                 self.tables[d.name] = self._table(d)

@@ -83,7 +83,7 @@ def type_column(t):
 def domain_values(t):
     """Every value of a type, in its order: a lazy `range` for integers, else a tuple."""
     if isinstance(t, m.IntType):
-        return range(t.lo, t.hi + 1)
+        return range(t.lo, t.hi + 1) if t.sparse is None else t.sparse
     return tuple(t.values())
 
 

@@ -111,6 +111,8 @@ class Scopes:
     def _type(self, ast) -> m.Type:
         if isinstance(ast, P.BoolT):
             return m.BOOL
+        if isinstance(ast, P.SetT):
+            return self._set_type(ast)  # initial.py
         if isinstance(ast, P.NamedT):
             if ast.name in self.enums:
                 return self.enums[ast.name]
@@ -173,6 +175,12 @@ class Scopes:
                                            [x for x in members.points if x not in inside])))[0]
             raise _err(f"{what}: {_fmt(bad)} is outside the domain {t}", ast.loc,
                        f"use values in {t}")
+        sparse = getattr(t, "sparse", None)
+        if sparse is not None:  # a set domain (initial.py): every value must be one of it
+            bad = next((x[0] for x in inside if x[0] not in sparse), None) if len(inside) <= len(sparse) else \
+                next(x[0] for x in inside if x[0] not in sparse)
+            if bad is not None:
+                raise _err(f"{what}: {bad} is outside the domain {t}", ast.loc, f"use values in {t}")
         span = inside.as_span()
         if span is not None:
             return range(span[0], span[1] + 1)

@@ -24,6 +24,9 @@ class Statements:
                 out.append(m.Assign(sid, s.var, e, s.loc))
             elif isinstance(s, P.SChoose):
                 var = self._target(s.var, s.loc)
+                if self._choice_of_exprs(s.values):  # `any {y, z + 1}`: choose_exprs.py
+                    out.append(self._choose_expr(s, var, sid, f"{owner}.{s.var}#{counter[0]}", ctx))
+                    continue
                 vals = domain_values(var.type) if s.values is None else self._choices(
                     s.values, var.type, f"`{s.var} := any`")
                 self._forget([s.var])
@@ -84,7 +87,9 @@ class Statements:
         if not self._compatible(e.type, t) or (isinstance(t, m.EnumType) and e.type != t):
             raise _err(f"'{var.name}' is {t} but the value is {_tname(e.type)}", loc,
                        f"assign {_tname(t)} to '{var.name}'")
-        if isinstance(t, m.IntType):
+        if isinstance(t, m.IntType) and t.sparse is not None and not isinstance(e, m.Lit):
+            self._check_sparse(e, var, loc)  # a set domain (initial.py)
+        elif isinstance(t, m.IntType):
             if isinstance(e, m.Lit):
                 if not _in_domain(e.value, t):
                     raise _err(f"the constant {e.value} is outside the domain {t} of '{var.name}'", loc,

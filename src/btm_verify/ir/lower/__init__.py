@@ -30,7 +30,7 @@ from ...dsl import model as M
 from ...errors import InternalError
 from .. import analysis
 from ..provenance import Provenance
-from ..ts import TRUE, AuxVar, Const, IntT, Ref, TransitionSystem, VarInfo, domain, domain_size, refs, size
+from ..ts import TRUE, AuxVar, Const, IntT, Ref, eq, TransitionSystem, VarInfo, domain, domain_size, refs, size
 from .expressions import Expressions
 from .monitors import Monitors
 from .nodes import Nodes
@@ -60,6 +60,7 @@ class _Lowerer(Stages, Symbols, Expressions, Nodes, Statements, Monitors, Specs)
             if isinstance(s, M.MonitorStmt) and s.mode == "commit":
                 self.mon_commit.add(s.monitor)
         env = self._variables(live, written)
+        self._initial_constraints(env)
         for name in dict.fromkeys(s.monitor for s in all_stmts if isinstance(s, M.MonitorStmt)):
             self._monitor_modules(name)
         # the tick
@@ -109,6 +110,13 @@ class _Lowerer(Stages, Symbols, Expressions, Nodes, Statements, Monitors, Specs)
                 self.ts.variables[v.name] = VarInfo(v.name, "derived", None, "", initial)
                 self.ts.notes.append(f"variable {v.name} is not state: it is written before it is read in every tick")
         return env
+
+    def _initial_constraints(self, env: dict):
+        """`x: T = y`: INIT x = (y's expression over the initial state), for every
+        state variable whose initial value is an expression (others are not observed)."""
+        for v in self.model.variables.values():
+            if v.init_expr is not None and self.ts.variables[v.name].kind == "state" and v.name in self.state_of:
+                self.ts.inits.append(eq(Ref(self.state_of[v.name].name), self.expr(v.init_expr, env)))
 
     def _latch(self, env: dict):
         """Next values: each state variable's final stage; derived variables' final symbol."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 from ...dsl import model as M
 from ...errors import InternalError
 from ..provenance import Provenance
-from ..ts import BOOL, TRUE, ChoiceVar, Const, EnumT, IntT, Ref, and_, domain, eq, int_type_of, ite, not_, or_
+from ..ts import BOOL, TRUE, Case, ChoiceVar, Const, EnumT, IntT, Ref, and_, domain, eq, int_type_of, ite, not_, or_
 from .symbols import with_map
 
 
@@ -42,6 +42,14 @@ class Statements:
                 env = self.stage(s.var, s, node, rc, self.expr(s.expr, env), env)
             elif isinstance(s, M.Choose):
                 env = self.stage(s.var, s, node, rc, self._choice(s, node, rc), env)
+            elif isinstance(s, M.ChooseExpr):  # `any {y, z + 1}`: an option index, then that option
+                options = [self.expr(o, env) for o in s.options]
+                if len(options) == 1:
+                    value = options[0]
+                else:
+                    k = self._choice_var(s, node, rc, IntT(0, len(options) - 1))
+                    value = Case(tuple((eq(k, Const(i)), o) for i, o in enumerate(options[:-1])), options[-1])
+                env = self.stage(s.var, s, node, rc, value, env)
             elif isinstance(s, M.If):
                 c = self.expr(s.cond, env)
                 if not isinstance(c, (Const, Ref)):

@@ -63,7 +63,7 @@ class Symbols:
 
     def conv_type(self, t):
         if isinstance(t, M.IntType):
-            return IntT(t.lo, t.hi)
+            return IntT(t.lo, t.hi, t.sparse)
         if isinstance(t, M.BoolType):
             return BOOL
         if isinstance(t, M.EnumType):
