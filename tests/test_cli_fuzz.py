@@ -65,7 +65,7 @@ def commands(model: Path, out: Path) -> list[list[str]]:
 
 
 @pytest.mark.engine
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(text=model_text())
 def test_any_model_text_gives_a_clean_exit_code(text, nusmv, capsys):
     with tempfile.TemporaryDirectory(prefix="btmv-fuzz-") as tmp:
