@@ -173,6 +173,35 @@ def test_inset_is_exact_and_compact(seed):
         assert ev(e, env) == (vals in members)
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_inset_from_overlapping_boxes_equals_the_per_member_formula(seed):
+    """A set given as written boxes (overlaps allowed, never enumerated by the
+    lowering) gives exactly the formula of the same set given member by member."""
+    from btm_verify.dsl.valueset import Span, ValueSet
+
+    rnd = random.Random(seed)
+    k = 2 + seed % 2
+    names = [(f"v{i}", I(0, 7)) for i in range(k)]
+    boxes = []
+    for _ in range(6 + 3 * seed):
+        cols = []
+        for _ in range(k):
+            lo = rnd.randrange(10) - 1  # some boxes stick out of the variables' range
+            cols.append(Span(lo, lo + rnd.randrange(4)))
+        boxes.append(tuple(cols))
+    points = {tuple(rnd.randrange(8) for _ in range(k)) for _ in range(5)}
+    written = ValueSet.build(k, boxes, points)
+    members = {t for t in itertools.product(*[range(-1, 13)] * k)
+               if t in points or any(all(c.lo <= v <= c.hi for v, c in zip(t, b)) for b in boxes)}
+    by_box = lower(_inset_model(names, written), {}).specs[0].expr
+    by_member = lower(_inset_model(names, members), {}).specs[0].expr
+    assert by_box == by_member
+    ts = lower(_inset_model(names, written), {})
+    for vals in itertools.product(range(8), repeat=k):
+        env = defines_env(ts, {n: v for (n, _), v in zip(names, vals)})
+        assert ev(ts.specs[0].expr, env) == (vals in members)
+
+
 def test_inset_ranges_and_complements():
     P = I(0, 20)
     ts = lower(_inset_model([("v", P)], {(i,) for i in range(3, 15)}), {})

@@ -317,9 +317,20 @@ def _refs(e, out):
 
 
 def size(e: Expr) -> int:
-    """Number of AST nodes (a measure of what NuSMV expands at each use)."""
+    """Number of AST nodes (a measure of what NuSMV expands at each use).
+
+    Cached on the (immutable) node: the lowering compares sizes of big
+    candidate formulas often."""
     if isinstance(e, (Const, Ref)):
         return 1
+    n = e.__dict__.get("_size")
+    if n is None:
+        n = _size(e)
+        object.__setattr__(e, "_size", n)  # not a field: equality and hashing ignore it
+    return n
+
+
+def _size(e: Expr) -> int:
     if isinstance(e, (Op, Temporal)):
         return 1 + sum(size(a) for a in e.args)
     if isinstance(e, Ite):

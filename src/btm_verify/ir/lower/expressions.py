@@ -84,9 +84,9 @@ class Expressions(ExprVisitor):
 
     def visit_InSet(self, e, env, spec):
         elems = [self.expr(x, env, spec) for x in e.elems]
-        if len(e.members) > 1:
+        if _several(e.members):
             elems = [self.share(x) for x in elems]
-        return self.in_set(elems, self._boxes(e.members))
+        return self.in_set(elems, *self._members(e.members))
 
     def visit_TableCall(self, e, env, spec):
         return self.table_call(e, env, spec)
@@ -100,6 +100,8 @@ class Expressions(ExprVisitor):
         a = self._sref(act)
         if e.status == "active":
             return a
+        if e.status not in self.ts.symbol_names:  # skipped(n) in a model without BT.CPP kinds
+            return FALSE
         return and_(a, eq(self._sref(st), Const(self.ts.symbol_names[e.status])))
 
     def generic_visit(self, e, *args, **kw):
@@ -127,8 +129,8 @@ class Expressions(ExprVisitor):
             return None
         return sets.Domain(values=tuple(t.values()))
 
-    def in_set(self, elems, boxes: list):
-        """``tuple(elems) in union(boxes)`` (see sets.py for boxes)."""
+    def in_set(self, elems, points: list, boxes: list = ()):
+        """``tuple(elems) in points ∪ boxes`` (plain SMV-value tuples and boxes, see sets.py)."""
         doms = [self._domain(x) for x in elems]
         orders = [list(range(len(elems)))]
         if self.opts.permute_sets and len(elems) > 1:
@@ -136,19 +138,27 @@ class Expressions(ExprVisitor):
             if len(elems) > 3:
                 h = len(elems) // 2
                 orders.append(orders[0][h:] + orders[0][:h])
-        return sets.set_formula(elems, boxes, doms, orders)
+        return sets.set_formula(elems, list(points), list(boxes), doms, orders)
 
-    def _boxes(self, members) -> list:
-        """A model set (a dsl ValueSet with `points` and `boxes`, or any set of
-        tuples) as boxes of SMV values, without enumerating its boxes."""
-        sval = self.sval
-        pts = getattr(members, "points", None)
-        if pts is None:
-            return [sets.point_box(tuple(sval(v) for v in t)) for t in members]
-        out = [sets.point_box(tuple(sval(v) for v in t)) for t in pts]
-        for b in members.boxes:
-            out.append(tuple((c.lo, c.hi) if hasattr(c, "lo") else frozenset(sval(v) for v in c) for c in b))
-        return out
+    def _members(self, members) -> tuple[list, list]:
+        """A model set (a dsl ValueSet: its `cover` as written, else `points` and
+        `boxes`; or any set of tuples) as (tuples, boxes) of SMV values, without
+        enumerating its boxes.
+        Only the columns holding enum members are renamed (ints and bools are
+        their own SMV values)."""
+        if hasattr(members, "cover"):  # as written: boxes (overlaps allowed) and tuples
+            pts, boxes = list(members.cover_points), members.cover
+        elif hasattr(members, "points"):
+            pts, boxes = list(members.points), members.boxes
+        else:
+            pts, boxes = list(members), ()
+        names = self.ts.symbol_names
+        if pts and any(isinstance(v, str) for v in pts[0]):
+            strs = [i for i, v in enumerate(pts[0]) if isinstance(v, str)]
+            pts = [tuple(names[v] if i in strs else v for i, v in enumerate(t)) for t in pts]
+        out = [tuple((c.lo, c.hi) if hasattr(c, "lo") else frozenset(self.sval(v) for v in c) for c in b)
+               for b in boxes]
+        return pts, out
 
     # -- tables ----------------------------------------------------------------
     def table_call(self, e: M.TableCall, env, spec):
@@ -174,7 +184,7 @@ class Expressions(ExprVisitor):
             groups.pop(default)
         arms = []
         for v in sorted(groups, key=lambda v: (-len(groups[v]), str(v))):
-            cond = self.in_set(list(args), [sets.point_box(k) for k in groups[v]])
+            cond = self.in_set(list(args), groups[v])
             if cond != FALSE:
                 arms.append((cond, Const(v)))
         expr = Case(tuple(arms), Const(default)) if arms else Const(default)
@@ -186,3 +196,10 @@ class Expressions(ExprVisitor):
             out = Ref(self.define(f"{e.table}_call{n}", expr, rtype, prov, comment=f"lookup {e.table}"))
         self.table_cache[key] = out
         return out
+
+
+def _several(members) -> bool:
+    """The set has more than one member (a ValueSet is not normalised for that:
+    its written size bounds the size; duplicates only matter for tiny sets)."""
+    bound = members.size_bound() if hasattr(members, "size_bound") else len(members)
+    return bound > 1 and (bound > 64 or len(members) > 1)

@@ -23,6 +23,7 @@ inference); members outside it are dropped first.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import itemgetter
 from ..ts import FALSE, TRUE, Const, Member, Op, and_, eq, not_, or_, size
 
 LEAF = 0  # the diagram node of the set holding the empty tuple
@@ -62,6 +63,18 @@ def clip_box(box: tuple, doms: list) -> list:
     """The part of `box` inside the element domains, as boxes whose integer
     columns are intervals (an explicit column of integers becomes one box per
     run; a column clipped to a sparse domain one per value). [] when empty."""
+    fast = []
+    for col, d in zip(box, doms):  # the common case: interval columns, dense or no domains
+        if not isinstance(col, tuple) or (d is not None and (d.lo is None or d.sparse is not None)):
+            break
+        if d is not None:
+            lo, hi = (col[0] if col[0] > d.lo else d.lo), (col[1] if col[1] < d.hi else d.hi)
+            if lo > hi:
+                return []
+            col = (lo, hi)
+        fast.append(col)
+    else:
+        return [tuple(fast)]
     options = []
     for col, d in zip(box, doms):
         if isinstance(col, tuple):
@@ -103,44 +116,63 @@ def _clip_intervals(ivs: list, d: Domain) -> list:
 class _Diagram:
     """Canonical nodes: node id -> ((piece, child id), ...) with pieces sorted;
     an integer piece is a maximal interval (lo, hi) with one child, any other
-    piece one value."""
+    piece one value. Built from plain tuples (`points`) and boxes."""
 
     def __init__(self):
         self.nodes: list = [()]  # LEAF
         self.ids: dict = {(): LEAF}
         self.memo: dict = {}
 
-    def build(self, boxes: list) -> int | None:
-        """The node of the union of `boxes` (all of one arity >= 0); None: empty."""
-        if not boxes:
-            return None
-        if not boxes[0]:
-            return LEAF
-        key = frozenset(boxes)
-        hit = self.memo.get(key)
-        if hit is None:
-            hit = self.memo[key] = self._build(boxes)
-        return hit
-
-    def _build(self, boxes: list) -> int:
-        ints = [b for b in boxes if isinstance(b[0], tuple)]
-        others = [b for b in boxes if not isinstance(b[0], tuple)]
-        arms = []
-        if ints:
-            arms.extend(self._int_arms(ints))
-        if others:
-            by_value: dict = {}
-            for b in others:
-                for v in b[0]:
-                    by_value.setdefault(v, []).append(b[1:])
-            for v in sorted(by_value, key=sortkey):
-                arms.append((v, self.build(by_value[v])))
+    def intern(self, arms: list) -> int:
         node = tuple(arms)
         nid = self.ids.get(node)
         if nid is None:
             nid = self.ids[node] = len(self.nodes)
             self.nodes.append(node)
         return nid
+
+    def build(self, points: list, boxes: list) -> int | None:
+        """The node of the union of `points` and `boxes` (one arity); None: empty."""
+        if not points and not boxes:
+            return None
+        if not (points[0] if points else boxes[0]):
+            return LEAF
+        if not boxes:  # plain tuples: each lies in exactly one group, no memo needed
+            return self.intern(self._point_arms(points))
+        boxes = boxes + [point_box(t) for t in points]
+        key = frozenset(boxes)
+        hit = self.memo.get(key)
+        if hit is None:
+            hit = self.memo[key] = self.intern(self._box_arms(boxes))
+        return hit
+
+    def _point_arms(self, points: list) -> list:
+        groups: dict = {}
+        for t in points:
+            groups.setdefault(t[0], []).append(t[1:])
+        keys = list(groups)
+        if not _is_int(keys[0]):
+            return [(v, self.build(groups[v], [])) for v in sorted(keys, key=sortkey)]
+        arms: list = []
+        for v in sorted(keys):
+            child = self.build(groups[v], [])
+            if arms and arms[-1][1] == child and arms[-1][0][1] + 1 == v:
+                arms[-1] = ((arms[-1][0][0], v), child)
+            else:
+                arms.append(((v, v), child))
+        return arms
+
+    def _box_arms(self, boxes: list) -> list:
+        ints = [b for b in boxes if isinstance(b[0], tuple)]
+        arms = self._int_arms(ints) if ints else []
+        by_value: dict = {}
+        for b in boxes:
+            if not isinstance(b[0], tuple):
+                for v in b[0]:
+                    by_value.setdefault(v, []).append(b[1:])
+        for v in sorted(by_value, key=sortkey):
+            arms.append((v, self.build([], by_value[v])))
+        return arms
 
     def _int_arms(self, boxes: list) -> list:
         cuts = sorted({b[0][0] for b in boxes} | {b[0][1] + 1 for b in boxes})
@@ -155,7 +187,7 @@ class _Diagram:
             if not cover[i]:
                 continue
             lo, hi = cuts[i], cuts[i + 1] - 1
-            child = self.build(cover[i])
+            child = self.build([], cover[i])
             if arms and arms[-1][1] == child and arms[-1][0][1] + 1 == lo:
                 arms[-1] = ((arms[-1][0][0], hi), child)
             else:
@@ -163,20 +195,38 @@ class _Diagram:
         return arms
 
 
-def set_formula(elems: list, boxes: list, doms: list, orders: list) -> object:
-    """``tuple(elems) in union(boxes)`` as an IR formula: the smallest over the
-    coordinate `orders` (lists of positions) tried; `doms[i]`: elems[i]'s Domain or None."""
+def _allowed(d: Domain | None):
+    """A container for `in` tests of a domain (None: anything)."""
+    if d is None:
+        return None
+    if d.values is not None:
+        return frozenset(d.values)
+    return frozenset(d.sparse) if d.sparse is not None else range(d.lo, d.hi + 1)
+
+
+def set_formula(elems: list, points: list, boxes: list, doms: list, orders: list) -> object:
+    """``tuple(elems) in (points ∪ union(boxes))`` as an IR formula: the
+    smallest over the coordinate `orders` (lists of positions) tried;
+    `doms[i]`: elems[i]'s Domain or None. `points` are plain value tuples."""
+    for i, a in enumerate(map(_allowed, doms)):
+        if a is not None:
+            points = [t for t in points if t[i] in a]
     clipped = [c for b in boxes for c in clip_box(b, doms)]
-    if not clipped:
+    if not points and not clipped:
         return FALSE
     best = None
     for order in orders:
         es = [elems[i] for i in order]
         ds = [doms[i] for i in order]
+        if order != sorted(order):
+            get = itemgetter(*order)
+            pts = [get(t) for t in points]
+            bxs = [get(b) for b in clipped]
+        else:
+            pts, bxs = points, clipped
         dia = _Diagram()
-        root = dia.build([tuple(b[i] for i in order) for b in clipped])
-        memo: dict = {}
-        f = _formula(dia, root, 0, es, ds, memo)
+        root = dia.build(pts, bxs)
+        f = _formula(dia, root, 0, es, ds, {})
         if best is None or size(f) < size(best):
             best = f
     return best
