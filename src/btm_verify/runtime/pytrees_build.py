@@ -108,6 +108,10 @@ class _Gen:
                 out.append(f"{ind}set_({s.var!r}, {self.expr(s.expr)})  # {s.id}")
             elif isinstance(s, m.Choose):
                 out.append(f"{ind}set_({s.var!r}, ctx.choose({s.choice!r}, {s.var!r}, {tuple(s.values)!r}))  # {s.id}")
+            elif isinstance(s, m.ChooseExpr):  # the choice is an option index
+                opts = "".join(f"{self.expr(o)}, " for o in s.options)
+                idx = tuple(range(len(s.options)))
+                out.append(f"{ind}set_({s.var!r}, ({opts})[ctx.choose({s.choice!r}, {s.var!r}, {idx!r})])  # {s.id}")
             elif isinstance(s, m.If):
                 out.append(f"{ind}if {self.expr(s.cond)}:  # {s.id}")
                 out.extend(self.body(s.then, ind + "    ") or [ind + "    pass"])
@@ -200,13 +204,27 @@ def _domain(t) -> tuple:
     return ("set", tuple(t.values()))
 
 
+def _derived_initial(model: m.Model, g) -> list:
+    """Lines setting each variable with an `init_expr`, in dependency order."""
+    todo = [v for v in model.variables.values() if v.init_expr is not None]
+    done = {n for n, v in model.variables.items() if v.init_expr is None}
+    lines = []
+    while todo:
+        ready = [v for v in todo if set(m.variables_read(v.init_expr)) <= done]
+        if not ready:
+            raise BtmError("initial values depend on each other: " + ", ".join(v.name for v in todo))
+        for v in ready:
+            lines.append(f"    if {v.name!r} not in given:")
+            lines.append(f"        ctx.set({v.name!r}, {g.expr(v.init_expr)})")
+            done.add(v.name)
+        todo = [v for v in todo if v.name not in done]
+    return lines or ["    pass"]
+
+
 def generate_tree_module(model: m.Model, monitors: dict) -> str:
-    for v in model.variables.values():
-        if v.init_expr is not None:
-            raise BtmError(f"the py_trees build has no initial constraint for '{v.name}' "
-                           "(its initial value reads a variable)", v.loc, "give it a constant or `any` initial value")
     g = _Gen(model, monitors)
     root = g.node(model.root, "    ")
+    derived = _derived_initial(model, g)
     env = g.body(model.environment, "    ") or ["    pass"]
     prereq = g.expr(model.prerequisite) if model.prerequisite is not None else "True"
     domains = {n: _domain(v.type) for n, v in model.variables.items()}
@@ -238,7 +256,10 @@ def generate_tree_module(model: m.Model, monitors: dict) -> str:
     out += ["", "def build_root(ctx):", f"    return {root}", "",
             "", "def environment_update(ctx):", '    """The model\'s environment statements (after the tree)."""',
             "    get, set_ = ctx.get, ctx.set", "    status = None", *env, "",
-            "", "def prerequisite(ctx):", "    get = ctx.get", f"    return bool({prereq})", "", ""]
+            "", "def prerequisite(ctx):", "    get = ctx.get", f"    return bool({prereq})", "",
+            "", "def derived_initial(ctx, given):",
+            '    """Initial values that read other variables (`x: T = y`), unless given."""',
+            "    get = ctx.get", *derived, "", ""]
     out.append(TREE_CLASS)
     return "\n".join(out)
 
@@ -283,6 +304,7 @@ class Tree:
             elif value is None:
                 value = self.environment.initial_value(name, INIT_CHOICES[name])
             self.ctx.set(name, value)
+        derived_initial(self.ctx, initial)
         for mon in self.ctx.monitors.values():
             mon.reset()
 
