@@ -245,7 +245,7 @@ def main(argv=None) -> int:
 
 
 E2E_FIELDS = ["grid", "family", "n", "spec", "engine", "method", "answered_by", "verdict", "build_s",
-              "engine_s", "wall_s", "peak_mb", "load", "note"]
+              "engine_s", "wall_s", "cpu_s", "peak_mb", "load", "note"]
 
 
 def run_engines(args) -> int:
@@ -258,7 +258,7 @@ def run_engines(args) -> int:
     csv_path = args.out / "design_time_engines.csv"
     rows = []
     print(f"{'grid':22} {'spec':8} {'engine:method':18} {'verdict':8} {'answered by':18} {'build':>6} "
-          f"{'engine':>8} {'wall':>8} {'peak MB':>8}")
+          f"{'engine':>8} {'wall':>8} {'cpu':>8} {'peak MB':>8}")
     for grid in gen_drone.paper_grids(args.only):
         if args.family and grid.family not in args.family:
             continue
@@ -271,7 +271,7 @@ def run_engines(args) -> int:
                 rows.append(row)
                 print(f"{grid.name:22} {spec:8} {engine + ':' + method:18} {row['verdict']:8} "
                       f"{row['answered_by']:18} {row['build_s']:>6} {row['engine_s']:>8} {row['wall_s']:>8} "
-                      f"{row['peak_mb']:>8} {row['note']}", flush=True)
+                      f"{row['cpu_s']:>8} {row['peak_mb']:>8} load {row['load']} {row['note']}", flush=True)
                 with csv_path.open("w", newline="") as fh:
                     w = csv.DictWriter(fh, E2E_FIELDS)
                     w.writeheader()
@@ -283,7 +283,7 @@ def run_engines(args) -> int:
 def _run_check(bt: Path, spec: str, engine: str, method: str, timeout: float, mem_cap: int, json) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-e2e-") as tmp:
         out, rss = Path(tmp) / "r.json", Path(tmp) / "rss"
-        cmd = ["/usr/bin/time", "-f", "%M", "-o", str(rss), "prlimit", f"--as={mem_cap * 1024 * 1024}", "--",
+        cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", str(rss), "prlimit", f"--as={mem_cap * 1024 * 1024}", "--",
                sys.executable, "-m", "btm_verify.cli", "check", str(bt), "--spec", spec, "--engine", engine,
                "--method", method, "--timeout", str(timeout), "--json", str(out), "-q"]
         t = time.perf_counter()
@@ -293,8 +293,9 @@ def _run_check(bt: Path, spec: str, engine: str, method: str, timeout: float, me
             return {"verdict": "timeout", "answered_by": "", "build_s": "", "engine_s": "",
                     "wall_s": round(time.perf_counter() - t, 1), "peak_mb": "", "note": "harness timeout"}
         wall = time.perf_counter() - t
-        found = re.findall(r"^(\d+)\s*$", rss.read_text(), re.M) if rss.exists() else []
-        row = {"wall_s": round(wall, 2), "peak_mb": round(int(found[-1]) / 1024) if found else "",
+        found = re.findall(r"^(\d+) ([\d.]+) ([\d.]+)\s*$", rss.read_text(), re.M) if rss.exists() else []
+        row = {"wall_s": round(wall, 2), "peak_mb": round(int(found[-1][0]) / 1024) if found else "",
+               "cpu_s": round(float(found[-1][1]) + float(found[-1][2]), 2) if found else "",
                "build_s": "", "engine_s": "", "answered_by": "", "note": ""}
         m = re.search(r"model built in ([\d.]+) s", proc.stdout)
         row["build_s"] = float(m.group(1)) if m else ""
