@@ -460,7 +460,7 @@ def run_nusmv(nusmv: Path, smv: Path, spec: str, prop: str | None, timeout: floa
     return r
 
 
-def run_cli(bt: Path, spec: str, timeout: float, emit: Path) -> Run:
+def run_cli(bt: Path, spec: str, timeout: float, emit: Path, engine: str = "nusmv") -> Run:
     """`btm-verify check FILE --spec S --emit-smv EMIT --json J` end to end (peak RSS =
     the larger of the Python process and NuSMV). `emit` receives the .smv it checked."""
     emit.parent.mkdir(parents=True, exist_ok=True)
@@ -470,7 +470,7 @@ def run_cli(bt: Path, spec: str, timeout: float, emit: Path) -> Run:
         tmp = Path(tmpdir)
         js = tmp / "out.json"
         argv = [str(BTMV), "check", str(bt), "--spec", spec, "--json", str(js), "--quiet",
-                "--engine", "nusmv", "--timeout", f"{timeout:g}", "--emit-smv", str(emit)]
+                "--engine", engine, "--timeout", f"{timeout:g}", "--emit-smv", str(emit)]
         m = Measured(argv, tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
         chunks: list[bytes] = []
         th = threading.Thread(target=lambda: chunks.append(m.proc.stdout.read()), daemon=True)
@@ -520,7 +520,7 @@ def _json_verdict(path: Path, spec: str) -> str | None:
 
 COLUMNS = ["grid", "spec", "bv_s", "bv_cpu_s", "bv_mb", "bv_verdict", "ours_s", "ours_cpu_s", "ours_mb",
            "ours_verdict", "speed_ratio", "cpu_ratio", "mem_ratio", "agree", "ours_cli_s", "ours_cli_mb",
-           "ours_cli_verdict", "bv_build_s", "ours_build_s", "bv_smv_kb", "ours_smv_kb", "bv_gen_s",
+           "ours_cli_verdict", "ours_cli_engine", "cli_ratio", "bv_build_s", "ours_build_s", "bv_smv_kb", "ours_smv_kb", "bv_gen_s",
            "ours_gen_s", "bv_rewrites", "bv_source", "ours_source", "timeout_s", "load_before",
            "notes"]
 
@@ -578,6 +578,9 @@ def main(argv=None) -> int:
     ap.add_argument("--regenerate", action="store_true", help="regenerate BehaVerify's .smv even if cached")
     ap.add_argument("--nusmv", help="NuSMV binary (default: btm-verify's engine discovery)")
     ap.add_argument("--csv", type=Path, default=CSV_PATH)
+    ap.add_argument("--ours-engine", default="nusmv",
+                    help="engine of the `btm-verify check` run: nusmv (default), abc or portfolio "
+                         "(BehaVerify's .smv always runs on NuSMV)")
     args = ap.parse_args(argv)
 
     grids = list(args.grids or (QUICK_GRIDS if args.quick else DEFAULT_GRIDS))
@@ -606,7 +609,7 @@ def main(argv=None) -> int:
         log(f"    -> {rb.verdict} {fmt_s(rb)} s, {rb.rss_mb} MB {rb.message}")
         emitted = OUT / grid / f"ours_{bt.stem}_{spec}.smv"
         log(f"[{grid} {spec}] ours: btm-verify check {bt.name} --spec {spec} --emit-smv")
-        rc = run_cli(bt, spec, timeout, emitted)
+        rc = run_cli(bt, spec, timeout, emitted, args.ours_engine)
         log(f"    CLI -> {rc.verdict} {fmt_s(rc)} s, {rc.rss_mb} MB {rc.message}")
         if not emitted.exists():
             raise SystemExit(f"btm-verify check wrote no .smv ({rc.message})")
@@ -626,6 +629,8 @@ def main(argv=None) -> int:
             "mem_ratio": ratio(rb.rss_mb, ro.rss_mb, rb, ro) if both or rb.status == "timeout" else "",
             "agree": ("yes" if rb.verdict == ro.verdict else "NO") if both else "",
             "ours_cli_s": fmt_s(rc), "ours_cli_mb": rc.rss_mb, "ours_cli_verdict": rc.verdict,
+            "ours_cli_engine": args.ours_engine,
+            "cli_ratio": ratio(rb.seconds, rc.seconds, rb, rc),  # end-to-end ours / BehaVerify's NuSMV run
             "bv_build_s": rb.build_s, "ours_build_s": ro.build_s,
             "bv_smv_kb": Path(bv["smv"]).stat().st_size // 1024,
             "ours_smv_kb": emitted.stat().st_size // 1024,
