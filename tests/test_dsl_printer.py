@@ -30,4 +30,5 @@ def test_check_conditions_print_back(path):
 def test_big_sets_print_as_ranges():
     model = loads("blackboard { x: 0..2000 = 0  y: 0..10 = 0  b: bool = false }\n"
                   "check k = (x, y) in {(0..1000000000, 0..5000), (3, 4)} and b in {true}\ntree k\n")
-    assert expr_text(model.node("k").cond) == "(((x, y) in {(0..2000, 0..10)}) and (b in {true}))"
+    # as written, clipped to what x and y can take
+    assert expr_text(model.node("k").cond) == "(((x, y) in {(0..2000, 0..10), (3, 4)}) and (b in {true}))"

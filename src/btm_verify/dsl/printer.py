@@ -25,12 +25,13 @@ def _item(cols) -> str:
 
 
 def _members(members) -> str:
-    """A set literal; a ValueSet's boxes stay ranges (`{0..1000000000}`), never enumerated."""
-    points = getattr(members, "points", members)
+    """A set literal; a ValueSet's written boxes stay ranges (`{0..1000000000}`), never enumerated."""
+    points = getattr(members, "cover_points", members)
     items = [_item([_value(v) for v in t]) for t in sorted(points, key=repr)]
-    for box in getattr(members, "boxes", ()):
+    for box in getattr(members, "cover", ()):  # as written (clipped), ranges kept
         # a column of several bool/enum values becomes one item per value (few of them)
-        cols = [[f"{c.lo}..{c.hi}"] if isinstance(c, Span) else sorted(map(_value, c)) for c in box]
+        cols = [[f"{c.lo}..{c.hi}" if c.lo != c.hi else str(c.lo)] if isinstance(c, Span)
+                else sorted(map(_value, c)) for c in box]
         items += [_item(list(combo)) for combo in itertools.product(*cols)]
     return "{" + ", ".join(items) + "}"
 

@@ -14,6 +14,7 @@ Boxes of at most `SMALL` values are stored as points.
 """
 from __future__ import annotations
 
+import itertools
 from collections.abc import Set
 from dataclasses import dataclass
 from typing import Iterable, Iterator
@@ -23,6 +24,10 @@ from ..semantics import is_int
 
 SMALL = 1024
 """Boxes with at most this many values are enumerated into `points`."""
+
+ENUMERATE = 2**20
+"""A set whose written boxes hold at most this many values (overlaps counted
+twice) is normalised by enumerating it: cheaper than subtracting boxes."""
 
 _HASH_ENUM = 100_000
 """Sets up to this size hash (and compare) like the frozenset of their values."""
@@ -164,7 +169,13 @@ class ValueSet(Set):
 
     def _normal(self):
         """(points, boxes): boxes pairwise disjoint, each of more than SMALL
-        values, and disjoint from the points; smaller boxes are enumerated."""
+        values, and disjoint from the points; smaller boxes are enumerated
+        (all of them when the set is at most ENUMERATE values)."""
+        if self._norm is None and self.size_bound() <= ENUMERATE:
+            pts = set(self.cover_points)
+            for b in self.cover:  # bounded columns: itertools.product's copies are small
+                pts.update(itertools.product(*b))
+            self._norm = (frozenset(pts), ())
         if self._norm is None:
             pts = set(self.cover_points)
             bigs: list = []

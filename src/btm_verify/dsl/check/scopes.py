@@ -103,6 +103,8 @@ class Scopes:
         return value
 
     def _const_int(self, ast, what) -> int:
+        if isinstance(ast, P.Num):  # fast path for the bounds of written ranges
+            return check_int(ast.value, ast.loc, what)
         e = self._expr(ast, CONST_CTX)
         if not isinstance(e, m.Lit) or not isinstance(e.type, m.IntType):
             raise _err(f"{what} must be a constant integer", ast.loc)
