@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 
-from ..dsl.model import Expr, MonitorStmt, NodeStatus, Spec, children
+from ..dsl.model import Expr, MonitorStmt, NodeStatus, Spec, Stage, children
 from ..errors import EngineError
 from ..ltl.formula import atoms
 from .ticktrace import MonitorUse, NodeRun, Tick, TickTrace, Write
@@ -31,7 +31,7 @@ def _subexprs(e: Expr):
 
 def _reads_statuses(spec: Spec) -> bool:
     exprs = [spec.expr] if spec.expr is not None else [a.payload for a in atoms(spec.formula)]
-    return any(isinstance(x, NodeStatus) for e in exprs for x in _subexprs(e))
+    return any(isinstance(x, (NodeStatus, Stage)) for e in exprs for x in _subexprs(e))  # Stage: after(x)
 
 
 class _State:
