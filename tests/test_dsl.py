@@ -277,3 +277,13 @@ def test_comments_and_separators():
         tree sequence { x }
     """)
     assert len(model.node("x").body) == 3
+
+
+def test_case_exhaustive_over_a_set_domain_and_a_huge_range():
+    loads("blackboard { x: {1, 5, 9} = 1  y: 0..3 = 0 }\n"
+          "action a { y := case x { 1: 0, 5: 1, 9: 2 } return success }\ntree a\n")
+    loads("blackboard { x: 0..1000 = 0  y: 0..3 = 0 }\n"
+          "action a { y := case x { 0..10: 0, 11..1000000000: 1 } return success }\ntree a\n")
+    with pytest.raises(BtmError, match="does not cover every value"):
+        loads("blackboard { x: {1, 5, 9} = 1  y: 0..3 = 0 }\n"
+              "action a { y := case x { 1: 0, 5: 1 } return success }\ntree a\n")

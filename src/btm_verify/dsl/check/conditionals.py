@@ -59,8 +59,7 @@ class Conditionals:
             with self._assuming([(a[0], False) for a in arms]):
                 acc = self._expr(ast.other, ctx)
         else:
-            exhaustive = subject is not None and not isinstance(subject.type, m.TupleType) and \
-                len(covered.meet_box((type_column(subject.type),))) == len(type_column(subject.type))
+            exhaustive = subject is not None and _covers(covered, subject.type)
             if not exhaustive and not (arms and isinstance(arms[-1][0], m.Lit) and arms[-1][0].value):
                 raise _err("case without `else` does not cover every value", ast.loc,
                            "add `else: value` as the last arm")
@@ -99,3 +98,13 @@ class Conditionals:
             return self._binary("==", subject, m.Lit(v, _value_type(v) if not isinstance(v, str)
                                                      else subject.type, loc), loc)
         return m.InSet((subject,), arm, loc=loc)
+
+
+def _covers(covered: ValueSet, t) -> bool:
+    """Every value of type t is in `covered` (a set domain value by value, an
+    interval by counting)."""
+    if isinstance(t, m.TupleType):
+        return False
+    if isinstance(t, m.IntType) and t.sparse is not None:
+        return all((v,) in covered for v in t.sparse)
+    return len(covered.meet_box((type_column(t),))) == len(type_column(t))
