@@ -160,9 +160,10 @@ class InSet(Expr):
     """`(e1, ..., ek) in S` for a constant set S of k-tuples (k = 1: plain values).
 
     `members` is a set of tuples, even for k = 1: a `valueset.ValueSet` from
-    the checker (points plus disjoint boxes, never enumerated; `.boxes` gives
-    the intervals), or any frozenset of tuples. The checker clips it to what
-    the left side can take, so it has at most `limits.MAX_DOMAIN` members.
+    the checker (the boxes as written, `.cover`, plus `.cover_points`; ranges
+    are never enumerated unless the set is counted or iterated), or any
+    frozenset of tuples. The checker clips it to what the left side can
+    take, so it has at most `limits.MAX_DOMAIN` members.
     """
 
     elems: tuple[Expr, ...]
