@@ -88,6 +88,11 @@ class Initial:
         for d in decls:
             if not isinstance(d, P.VarDecl):
                 continue
+            if d.init is not None and d.init[0] == "any" and isinstance(d.init[1], P.SetE) and \
+                    self._reads_variable(d.init[1]):
+                raise _err(f"the initial `any {{…}}` of '{d.name}' chooses among constants, but it reads a variable",
+                           d.init[1].loc, f"write `{d.name}: … = y` to start with the value of y, "
+                           "or choose among variables in an action: `x := any {y, z}`")
             if d.init is not None and d.init[0] == "value" and self._reads_variable(d.init[1]):
                 t = self._type(d.type)
                 self.variables[d.name] = m.Variable(d.name, t, d.env, None, domain_values(t), d.loc)

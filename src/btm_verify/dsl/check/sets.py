@@ -5,7 +5,11 @@ from .. import ast_nodes as P
 from .. import model as m
 from ..limits import MAX_DOMAIN, check_int, check_size
 from ..valueset import Span, ValueSet
-from .common import CONST_CTX, _err, _kind, _tname, _value_type, type_column, value_column
+from .common import CONST_CTX, Ctx, _err, _kind, _tname, _value_type, type_column, value_column
+
+
+# a set's elements are constants (`x := any {y, z}` is a choice among expressions: choose_exprs.py)
+SET_CTX = Ctx("a set of constants (after `in`, in a `const`, a case arm or an initial `any`)", vars=False, env=False)
 
 
 class Sets:
@@ -22,7 +26,7 @@ class Sets:
             if lo > hi:
                 raise _err(f"empty range {lo}..{hi}", item.loc, "write the lower bound first")
             return Span(lo, hi), "int"
-        e = self._expr(item, CONST_CTX)
+        e = self._expr(item, SET_CTX)
         if not isinstance(e, m.Lit):
             raise _err("set elements must be constants", item.loc)
         return value_column(e.value), _kind(e.type)
