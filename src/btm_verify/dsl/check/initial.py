@@ -23,6 +23,7 @@ class Initial:
 
     # ----------------------------------------------------------------- set domains
     def _set_type(self, ast: P.SetT) -> m.IntType:
+        """`{10, 100}`, or a named set constant (`const SPEEDS = {1, 2, 4}`, `x: SPEEDS`)."""
         members, arity, kinds = self._set(ast.items)
         if arity != 1 or kinds != ("int",):
             raise _err("a set domain is a set of integers, e.g. {10, 100}", ast.loc,

@@ -128,6 +128,7 @@ class Scopes:
                     if span is not None:
                         check_size(span[1] - span[0] + 1, ast.loc, f"the type {ast.name}")
                         return m.IntType(*span)
+                    return self._set_type(P.SetT(P.Name(ast.name, ast.loc), ast.loc))  # a set domain (initial.py)
             raise self._undefined(ast.name, ast.loc, "type", pool=list(self.enums) + ["bool"])
         if isinstance(ast, P.RangeT):
             lo = self._const_int(ast.lo, "a range bound")
