@@ -160,3 +160,12 @@ def test_any_over_expressions_and_count():
     assert "a choice among expressions lists single values" in exc.message
     exc = _error("blackboard { x: 0..3 = 0  y: 0..3 = 0 }\naction w { x := any {y + 1} }\ntree w")
     assert "leaves the domain 0..3" in exc.message
+
+
+def test_named_set_constant_as_domain_and_exhaustive_case():
+    model = loads("""const SPEEDS = {1, 2, 4}
+blackboard { s: SPEEDS = 2  n: 0..3 = 0 }
+action w { n := case s { 1: 1, 2: 2, 4: 3 }; s := if s == 1 then 4 else 1 }
+tree w""", file="m.bt")
+    assert model.variables["s"].type.sparse == (1, 2, 4)
+    assert model.node("w").body[0].expr.type == m.IntType(1, 3)
