@@ -100,8 +100,13 @@ class ABC(Engine):
         return "pdr"
 
     def abc_command(self, method: str, bound: int | None) -> str:
+        """ABC's commands for a method. `dc2` (AIG rewriting; inputs and latches stay as
+        they are, so the witness still fits the file) first made pdr 3.4x faster on dense
+        30x30 (docs/engines-abc.md)."""
         if method == "bmc3":
             return f"bmc3 -F {int(bound)}" if bound is not None else "bmc3"
+        if method in ("pdr", "int"):
+            return f"dc2; {method}"
         return method
 
     def effective_bound(self, method: str, bound: int | None) -> int | None:
@@ -148,6 +153,11 @@ class ABC(Engine):
             if verdict == "violated":
                 if not cex.is_file():
                     raise EngineError(f"ABC reported a counterexample for {prop.name} but wrote none")
+                c = _CEX.search(out)
+                if c and (int(c.group(2)), int(c.group(3))) != (size["latches"], size["inputs"]):
+                    raise EngineError(f"ABC's counterexample for {prop.name} is over {c.group(2)} latches "
+                                      f"and {c.group(3)} inputs, the file has {size['latches']} and "
+                                      f"{size['inputs']}")
                 trace = problem.decode(prop.name, cex.read_text(), frames)
         # AG AF p is checked as the LTL G F p it is equivalent to (liveness to safety)
         kind = "ltl" if prop.kind == "ctl" else prop.kind
