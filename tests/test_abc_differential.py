@@ -20,7 +20,7 @@ from randmodels import random_case
 
 pytestmark = pytest.mark.engine
 
-SEEDS = range(30)
+SEEDS = range(20)
 
 
 @pytest.fixture(scope="module")

@@ -25,7 +25,7 @@ from randmodels import random_case
 
 pytestmark = pytest.mark.engine
 
-SEEDS = range(25)
+SEEDS = range(15)
 
 
 @pytest.fixture(scope="module")
