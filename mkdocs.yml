@@ -26,3 +26,4 @@ nav:
   - Node semantics (py_trees): semantics.md
   - Reports (HTML, JUnit), spec files, plots: reports.md
   - Campaigns (the check matrix on Dask): campaigns.md
+  - The ABC engine (IC3/PDR, AIGER) and the portfolio: engines-abc.md

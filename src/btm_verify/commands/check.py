@@ -30,7 +30,7 @@ def add_arguments(p):
                    help="add the specs of a spec file, e.g. specs/drone.spec (repeatable)")
     add_nodes_arguments(p)  # for a BT.CPP XML file (docs/btcpp-import.md)
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
-    p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv")
+    p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv / abc / portfolio")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove"],
                    default="auto", help="pdr, int, bmc3, dprove: ABC's (docs/engines-abc.md)")
     p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc)")

@@ -55,7 +55,7 @@ class Tables:
         rows: dict = {}
         for key_ast, val_ast, loc in d.rows:
             if isinstance(key_ast, P.TupleE):
-                cols = [self._set_column(c)[0] for c in key_ast.items]
+                cols = [self._key_column(c, pt) for c, pt in zip(key_ast.items, list(params) + [None] * len(key_ast.items))]
                 if len(cols) != len(params):
                     raise _err(f"row key has {len(cols)} components, table '{d.name}' has "
                                f"{len(params)} parameters", key_ast.loc)
@@ -63,7 +63,7 @@ class Tables:
                 if len(params) != 1:
                     raise _err(f"table '{d.name}' has {len(params)} parameters; write the key as a tuple",
                                key_ast.loc)
-                cols = [self._set_column(key_ast)[0]]
+                cols = [self._key_column(key_ast, params[0])]
             for i, (col, pt) in enumerate(zip(cols, params)):
                 outside = [v for v in _col_ends(col) if not _in_domain(v, pt)]
                 if outside:
@@ -77,6 +77,12 @@ class Tables:
                                "remove one of the rows")
                 rows[key] = value
         return rows
+
+    def _key_column(self, ast, t):
+        """A key component; an enum member belonging to several enums takes the
+        parameter's enum (enums.py)."""
+        with self._hinting(t):
+            return self._set_column(ast)[0]
 
     def _parse_cell(self, text, t):
         s = text.strip()
