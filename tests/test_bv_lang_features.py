@@ -169,3 +169,15 @@ action w { n := case s { 1: 1, 2: 2, 4: 3 }; s := if s == 1 then 4 else 1 }
 tree w""", file="m.bt")
     assert model.variables["s"].type.sparse == (1, 2, 4)
     assert model.node("w").body[0].expr.type == m.IntType(1, 3)
+
+
+def test_tables_and_views_resolve_members_by_their_enum():
+    model = loads("""enum Mode { safe, off }
+enum Light { off, on }
+table t(m: Mode) -> Light { Mode.safe: Light.on, off: off }
+table u(m: Mode, l: Light) -> bool { (safe, off): true, else: false }
+blackboard { mode: Mode = safe  light: Light = Light.off }
+action w { light := t(mode); mode := if light == on then Mode.off else safe }
+tree w""", file="m.bt")
+    assert model.tables["t"].rows == {("safe",): "on", ("off",): "off"}
+    assert model.tables["u"].rows == {("safe", "off"): True}
