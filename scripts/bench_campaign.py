@@ -10,7 +10,8 @@ Both runs are `btm-verify matrix PLAN --no-cache --json …` (the second without
 the wall time, the sum of the jobs' own wall times and the verdict counts,
 then the speed-up serial / cluster, and checks that both runs gave the same
 verdict for every job. Writes bench_results/campaign.csv (appends a row per
-run, with the plan, the machine's load average at the start and the date).
+run, with the plan, the machine's load average at the start and the date) and
+each run's `matrix --json` as bench_results/campaign_PLAN_MODE.json.
 On a machine shared with other work the load average says how much of it
 the benchmark really had.
 """
@@ -33,7 +34,7 @@ FIELDS = ["date", "plan", "mode", "workers", "jobs", "wall_s", "job_wall_sum_s",
           "load_avg_1m", "cpus"]
 
 
-def run(plan: str, mode: str, workers: int | None, timeout_env: str | None) -> dict:
+def run(plan: str, mode: str, workers: int | None, timeout_env: str | None, keep: Path) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
         out = Path(tmp) / "result.json"
         argv = CLI + ["matrix", plan, "--no-cache", "--json", str(out)]
@@ -48,6 +49,8 @@ def run(plan: str, mode: str, workers: int | None, timeout_env: str | None) -> d
         if proc.returncode not in (0, 1, 2) or not out.exists():
             sys.exit(f"{mode} run failed (exit {proc.returncode}):\n{proc.stderr[-2000:]}")
         data = json.loads(out.read_text())
+        keep.parent.mkdir(parents=True, exist_ok=True)
+        (keep.parent / f"{keep.stem}_{Path(plan).stem}_{mode}.json").write_text(out.read_text())
     jobs = data["jobs"]
     return {
         "date": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "plan": plan, "mode": mode,
@@ -57,6 +60,8 @@ def run(plan: str, mode: str, workers: int | None, timeout_env: str | None) -> d
         "verdicts": " ".join(f"{k}={v}" for k, v in sorted(Counter(j["verdict"] for j in jobs).items())),
         "load_avg_1m": round(load, 2), "cpus": os.cpu_count(),
         "_by_label": {j["label"]: j["verdict"] for j in jobs},
+        "_faults": [(j["label"], j["verdict"], j["message"]) for j in jobs
+                    if j["verdict"] in ("error", "timeout")],
     }
 
 
@@ -72,18 +77,18 @@ def main() -> int:
     rows = []
     for mode in ("serial", "cluster"):
         if args.only in (None, mode):
-            row = run(args.plan, mode, args.workers, args.timeout)
+            row = run(args.plan, mode, args.workers, args.timeout, Path(args.csv))
             rows.append(row)
             print(f"{mode:8} {row['jobs']:4d} jobs  wall {row['wall_s']:8.1f} s  "
                   f"jobs' own wall {row['job_wall_sum_s']:8.1f} s  load {row['load_avg_1m']:.2f}  "
                   f"{row['verdicts']}", flush=True)
+            for label, verdict, message in row["_faults"]:
+                print(f"    {verdict}: {label}: {message}", flush=True)
     if len(rows) == 2:
         speedup = rows[0]["wall_s"] / rows[1]["wall_s"]
         same = rows[0]["_by_label"] == rows[1]["_by_label"]
         print(f"speed-up serial/cluster: {speedup:.2f}x on {rows[1]['workers']} workers; "
               f"verdicts {'identical' if same else 'DIFFER'}")
-        if not same:
-            return 1
     path = Path(args.csv)
     path.parent.mkdir(parents=True, exist_ok=True)
     new = not path.exists()
@@ -93,7 +98,7 @@ def main() -> int:
             w.writeheader()
         w.writerows(rows)
     print(f"wrote {path}")
-    return 0
+    return 0 if len(rows) < 2 or rows[0]["_by_label"] == rows[1]["_by_label"] else 1
 
 
 if __name__ == "__main__":
