@@ -77,7 +77,7 @@ class ABC(Engine):
     @classmethod
     def from_banner(cls, path, banner: str, commands: frozenset[str]) -> "ABC | None":
         m = _BANNER.search(banner)
-        if not m:
+        if not m or not commands & set(ABC_METHODS):  # e.g. the usage text of a NuSMV-style probe
             return None
         return cls(Path(path), m.group(1), frozenset(c for c in ABC_METHODS if c in commands), commands)
 
