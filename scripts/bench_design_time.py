@@ -189,7 +189,11 @@ def main(argv=None) -> int:
                          "(scripts/plot_bench.py)")
     ap.add_argument("--engines", help="end to end per ENGINE:METHOD, comma-separated (e.g. abc:pdr,nusmv:bdd)")
     ap.add_argument("--mem-cap", type=int, default=6000, help="address-space cap per run in MB (--engines)")
+    ap.add_argument("--markdown", type=Path, metavar="CSV",
+                    help="run nothing: print a design_time_engines.csv as the Markdown table of the docs")
     args = ap.parse_args(argv)
+    if args.markdown:
+        return print_markdown(args.markdown)
     if args.engines:
         return run_engines(args)
     if args.plot:
@@ -277,6 +281,20 @@ def run_engines(args) -> int:
                     w.writeheader()
                     w.writerows(rows)
     print(f"wrote {csv_path}")
+    return 0
+
+
+def print_markdown(csv_file: Path) -> int:
+    """The rows of a design_time_engines.csv as the table in docs/engines-abc.md."""
+    with csv_file.open() as fh:
+        rows = list(csv.DictReader(fh))
+    print("| grid | spec | engine:method | answered by | verdict | build s | engine s | wall s | cpu s "
+          "| peak MB | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['grid']} | {r['spec']} | {r['engine']}:{r['method']} | {r['answered_by']} | "
+              f"{r['verdict']} | {r['build_s']} | {r['engine_s']} | {r['wall_s']} | {r['cpu_s']} | "
+              f"{r['peak_mb']} | {r['load']} |")
     return 0
 
 
