@@ -1,0 +1,50 @@
+"""specs/nav2.spec on Nav2's 10 shipped trees with real NuSMV: every tree
+imports and checks the spec library, a second import of its export gives the
+same verdicts, and a violation's tick trace names the XML's nodes (confirmed
+by the interpreter). The verdict table is docs/btcpp-import.md's."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from btm_verify import api
+from btm_verify.btcpp import export_xml, load_xml
+from btm_verify.dsl import model as m
+from btm_verify.engines.discovery import find_engine
+
+ROOT = Path(__file__).parents[1]
+NAV2 = Path(__file__).parent / "fixtures" / "nav2_bts"
+SPECS = str(ROOT / "specs" / "nav2.spec")
+LEAVES = str(ROOT / "specs" / "nav2_leaves.bt")
+TREES = sorted(NAV2.glob("*.xml"))
+
+
+@pytest.fixture(scope="module")
+def nusmv():
+    return find_engine("nusmv")
+
+
+def _verdicts(model, engine) -> tuple[dict, dict]:
+    res = api.check(model, engine=engine)
+    assert res.fault is None, res.fault
+    return ({r.result.name: r.result.verdict for r in res.reports},
+            {r.result.name: r.trace for r in res.reports if r.trace is not None})
+
+
+@pytest.mark.parametrize("xml", TREES, ids=lambda p: p.stem)
+def test_spec_library_and_round_trip_verdicts(xml, tmp_path, nusmv):
+    model = load_xml(xml, spec_files=[SPECS], leaves=LEAVES)
+    verdicts, traces = _verdicts(model, nusmv)
+    assert set(verdicts) == {"recovery_after_failure", "failure_after_retries", "round_robin_fair"}
+    assert set(verdicts.values()) <= {"holds", "violated"}
+    exported = tmp_path / "exported.xml"
+    exported.write_text(export_xml(model))
+    again, _ = _verdicts(load_xml(exported, spec_files=[SPECS], leaves=LEAVES), nusmv)
+    assert again == verdicts
+    names = {n.name: n.loc for n in m.walk(model.root)}
+    for spec, trace in traces.items():
+        assert trace.confirmed, spec
+        ran = {r.name for t in trace.ticks for r in t.nodes}
+        assert ran and ran <= set(names), (spec, ran)  # the trace speaks the XML's node names
+        assert all(names[r].file == str(xml) for r in ran)  # ... and each is located in the XML
