@@ -175,6 +175,9 @@ class _Diagram:
         return arms
 
     def _int_arms(self, boxes: list) -> list:
+        if len(boxes) == 1:
+            b = boxes[0]
+            return [(b[0], self.build([], [b[1:]]))]
         cuts = sorted({b[0][0] for b in boxes} | {b[0][1] + 1 for b in boxes})
         index = {c: i for i, c in enumerate(cuts)}
         cover: list = [[] for _ in cuts]
