@@ -34,10 +34,13 @@ from __future__ import annotations
 import random
 
 import pytest
-from randmodels import OracleCase, _OracleGen, oracle_leaf, oracle_model
+from randmodels import OracleCase, _OracleGen, binop, lit, oracle_leaf, oracle_model
 
 from btm_verify.dsl import model as m
+from btm_verify.engines import Property
 from btm_verify.interp import Interpreter
+from btm_verify.ir.lower import lower
+from btm_verify.smv.emit import render
 
 bt = pytest.importorskip("behaviortreepy")  # the test extra installs it; without it nothing to compare to
 
@@ -235,3 +238,73 @@ def test_statuses_of_every_kind_are_seen():
     for kind in ("Sequence", "Fallback", "ReactiveSequence", "Parallel", "SequenceWithMemory"):
         assert {(kind, S), (kind, F), (kind, R)} <= seen, kind
     assert ("RunOnce", K) in seen and ("Fallback", K) in seen
+
+
+# --------------------------------------------------------------------------- NuSMV
+
+BATCH = 5  # NuSMV time grows faster than the batch (BDDs): 5 trees a run keeps each run about a second
+
+
+def _atom(node_id, status):
+    if status is None:
+        return m.Unary("not", m.NodeStatus("active", node_id), m.BOOL)
+    return m.NodeStatus(status, node_id)
+
+
+def _conj(xs):
+    out = xs[0]
+    for x in xs[1:]:
+        out = binop("and", out, x)
+    return out
+
+
+def observation_spec(name, case, expected, upto) -> m.Spec:
+    """Invariant: in the state with t == k (k < upto), every node has BT.CPP's status of tick k."""
+    t = m.Var("t", m.IntType(0, case.ticks))
+    parts = [binop("implies", binop("==", t, lit(k)), _conj([_atom(i, s) for i, s in expected[k].items()]))
+             for k in range(upto)]
+    return m.Spec(name, "invariant", _conj(parts))
+
+
+def batch_model(batch) -> m.Model:
+    """The trees of `batch` under one parallel, each wrapped so that it never stops
+    (the wrappers pass skipped on; the parallel then returns running)."""
+    kids, specs = [], []
+    for case, want, upto in batch:
+        inner = m.Force(f"w{case.seed}s", f"w{case.seed}s", case.model.root, "success", "running")
+        kids.append(m.Force(f"w{case.seed}f", f"w{case.seed}f", inner, "failure", "running"))
+        specs.append(observation_spec(f"tree{case.seed}", case, want, upto))
+    case0, want0, upto0 = batch[0]
+    flipped = [dict(x) for x in want0]
+    rid = case0.model.root.id
+    flipped[0][rid] = next(s for s in (S, F, R, K) if s != flipped[0][rid])
+    specs.append(observation_spec("control", case0, flipped, upto0))  # NuSMV must find this one false
+    root = m.Parallel("oracle_root", "oracle_root", tuple(kids), "success_on_all", False)
+    return oracle_model(root, TICKS, "btcpp_batch", specs)
+
+
+def _deterministic(case):
+    """Trees without a per-tick choice (Timeout's `fired`): NuSMV explores every choice."""
+    return not any(isinstance(n, m.BtNode) and n.bt == "Timeout" for n in case.model.nodes())
+
+
+NUSMV_CASES = [x for x in EXPECTED if _deterministic(x[0])]
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("batch_no", range((len(NUSMV_CASES) + BATCH - 1) // BATCH))
+def test_nusmv_equals_btcpp_on_random_trees(batch_no, nusmv, tmp_path):
+    batch = NUSMV_CASES[batch_no * BATCH:(batch_no + 1) * BATCH]
+    ts = lower(batch_model(batch), {})
+    smv = tmp_path / "btcpp.smv"
+    smv.write_text(render(ts))
+    by_name = {r.name: r for r in nusmv.check(smv, [Property(p.name, p.kind) for p in ts.specs])}
+    verdicts = {p.spec: by_name[p.name].verdict for p in ts.specs}
+    assert verdicts.pop("control") == "violated"
+    bad = sorted(k for k, v in verdicts.items() if v != "holds")
+    assert not bad, f"NuSMV disagrees with BT.CPP on {bad}"
+    assert len(verdicts) == len(batch)
+
+
+def test_most_trees_go_to_nusmv():
+    assert len(NUSMV_CASES) >= 250, len(NUSMV_CASES)

@@ -258,10 +258,11 @@ def _while_do_else(ip, n, t, mem):
 
 
 def freeze(node, t, mem) -> None:
-    """`node`'s subtree is not ticked and not halted: its memory stays."""
+    """`node`'s subtree is not ticked and not halted: its BT.CPP nodes keep
+    their memory (py_trees kinds below follow their own stop rule: reset)."""
     for x in m.walk(node):
         t.frozen.add(x.id)
-        if x.id in mem:
+        if x.id in mem and isinstance(x, m.BtNode):
             t.new_mem[x.id] = mem[x.id]
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from ..dsl import model as M
 from ..semantics import INVERTED, TICK_STATUSES, Status
+from . import btcpp_paths
 
 S, F, R = Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value  # plain strs (IR constants)
 ALL = frozenset(s.value for s in TICK_STATUSES)
@@ -113,6 +114,10 @@ def possible_statuses(root) -> dict:
                 p = c
         elif isinstance(n, M.OneShot):
             p = go(n.child)
+        elif isinstance(n, M.BtNode):  # BehaviorTree.CPP / Nav2: from its transition table
+            for c in n.children:
+                go(c)
+            p = btcpp_paths.statuses(n, poss)
         elif isinstance(n, M.EternalGuard):
             c = go(n.child)
             cond = n.cond.value if isinstance(n.cond, M.Lit) else None
@@ -237,6 +242,11 @@ def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
             return node(n.child, must)
         if isinstance(n, M.OneShot):
             node(n.child, must)
+            return must
+        if isinstance(n, M.BtNode):  # children run conditionally (a Switch reads its variable first)
+            check(n.var, must)
+            for c in n.children:
+                node(c, must)
             return must
         if isinstance(n, M.EternalGuard):  # the guard reads, then the child may not run
             check(n.cond, must)

@@ -31,6 +31,7 @@ from ...errors import InternalError
 from .. import analysis
 from ..provenance import Provenance
 from ..ts import TRUE, AuxVar, Const, IntT, Ref, eq, TransitionSystem, VarInfo, domain, domain_size, refs, size
+from .btcpp import BtCpp
 from .expressions import Expressions
 from .monitors import Monitors
 from .nodes import Nodes
@@ -47,7 +48,7 @@ def lower(model: M.Model, monitors: dict, options: LowerOptions | None = None) -
     return _Lowerer(model, monitors, options or LowerOptions()).run()
 
 
-class _Lowerer(Stages, Symbols, Expressions, Nodes, Statements, Monitors, Specs):
+class _Lowerer(Stages, Symbols, Expressions, Nodes, BtCpp, Statements, Monitors, Specs):
     """The lowering of one model: the parts' mixins over one shared `Symbols` state."""
 
     def run(self) -> TransitionSystem:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from ...dsl import model as M
 from ...errors import BtmError, InternalError
-from ...semantics import INVERTED
+from ...semantics import INVERTED, Status
 from .. import analysis
 from ..provenance import Provenance
 from ..ts import (
@@ -18,6 +18,8 @@ from ..ts import (
 )
 
 S, F, R = analysis.S, analysis.F, analysis.R
+K = Status.SKIPPED.value
+STATUS4_T = EnumT("Status", STATUS_T.members + (K,))
 
 
 class Nodes:
@@ -44,10 +46,11 @@ class Nodes:
         status, env = self._node_body(n, A, env, alive, below)
         if len(poss) == 1:
             status = Const(next(iter(poss)))
-        d = Define(st_name, STATUS_T, status, f"status of {n.kind} {n.name} (if ticked)")
+        st_t = STATUS4_T if K in poss else STATUS_T  # skipped: BT.CPP kinds only
+        d = Define(st_name, st_t, status, f"status of {n.kind} {n.name} (if ticked)")
         self.ts.defines.append(d)
         self.def_by_name[st_name] = d
-        self.types[st_name] = STATUS_T
+        self.types[st_name] = st_t
         self.prov[st_name] = Provenance("status", node=n.id)
         self.ts.nodes[n.id] = (st_name, act_name)
         # memory next-values need st_name: done after the define exists
@@ -94,6 +97,8 @@ class Nodes:
             return self._timeout(n, A, env, alive, below)
         if isinstance(n, M.OneShot):
             return self._one_shot(n, A, env, below)
+        if isinstance(n, M.BtNode):  # BehaviorTree.CPP / Nav2 kinds: ir/lower/btcpp.py
+            return self._btcpp(n, A, env, alive, below)
         if isinstance(n, M.EternalGuard):  # false guard: failure, child not ticked
             c = self.expr(n.cond, env)
             env = self.node(n.child, and_(A, c), env, below)

@@ -10,7 +10,7 @@ from dataclasses import replace
 
 from ...dsl import model as M
 from ...errors import BtmError
-from ...semantics import PENDING, TICK_STATUSES, Verdict
+from ...semantics import PENDING, TICK_STATUSES, Status, Verdict
 from ..names import Namer, symbol_for
 from ..provenance import Provenance
 from ..ts import BOOL, AuxVar, Const, Define, EnumT, IntT, Ref, StateVar, TransitionSystem, domain, domain_size, infer
@@ -52,6 +52,8 @@ class Symbols:
         for e in enums:
             members.extend(e.members)
         members += [s.value for s in TICK_STATUSES] + [v.value for v in Verdict] + [PENDING]
+        if any(isinstance(n, M.BtNode) for n in self.model.nodes()):
+            members.append(Status.SKIPPED.value)  # BT.CPP's fourth status
         taken: set = set()
         for m in dict.fromkeys(members):
             sym = symbol_for(m, taken) if m not in ("succ", "verdict") else symbol_for("e_" + m, taken)

@@ -1,0 +1,184 @@
+"""Lowering of BehaviorTree.CPP/Nav2 nodes (`model.BtNode`) from their
+transition table (ir/btcpp_paths.py).
+
+For a node n ticked when A holds: one memory variable `bt_<n>` (the index of
+its memory value in interp/btcpp.domain(n)), one free choice `btch_<n>` for
+kinds with a per-tick choice, and, per path p of the table, the condition
+`cond(p)` = A & memory = p.mem & choice = p.choice & Switch case & the
+statuses of the children p ticked. Then:
+
+* child j is ticked iff some path's prefix before its step holds;
+* st_n = the status of the path whose condition holds;
+* the next memory: the path's new memory if n was ticked (its halt() value,
+  interp/btcpp.halted, when n returned running but an ancestor did not),
+  else `not_ticked(old)`, or the old value in a branch WhileDoElse left
+  running untouched ("frozen").
+RoundRobin and RecoveryNode may tick their children in another order than
+the children's; there the lowering refuses children that read what a
+sibling writes (the stages would be out of order).
+"""
+from __future__ import annotations
+
+from ...dsl import model as M
+from ...errors import BtmError
+from ...interp import btcpp as B
+from .. import analysis
+from ..btcpp_paths import OTHER, paths
+from ..provenance import Provenance
+from ..ts import BOOL, FALSE, ChoiceVar, Const, Define, IntT, Ref, and_, eq, not_, or_
+from .nodes import case
+
+S, F, R, K = "success", "failure", "running", "skipped"
+_REORDERING = ("RoundRobin", "RecoveryNode")
+
+
+class BtCpp:
+    """Mixin of the lowering (with `Nodes`)."""
+
+    _bt_frozen: dict = {}  # node id -> "left running untouched" condition (replaced per lowering)
+    _bt_aliases: dict = {}
+
+    def _btcpp(self, n: M.BtNode, A, env, alive, below):
+        if "_bt_aliases" not in self.__dict__:
+            self._bt_frozen, self._bt_aliases = {}, {}
+        table = paths(n, self.poss)
+        dom = B.domain(n) if B.default(n) is not None else None
+        mem = None
+        if dom is not None and len({p.mem for p in table}) > 1:
+            mem = self.state_var(f"bt_{n.id}", IntT(0, len(dom) - 1), (dom.index(B.default(n)),),
+                                 Provenance("memory", node=n.id, detail="btcpp"),
+                                 comment=f"{n.bt} {n.name}: memory (index into its values)")
+        ch = self._bt_choice(n) if any(p.choice is not None for p in table) else None
+        var = self.expr(n.var, env) if n.var is not None else None
+        if n.bt in _REORDERING:
+            self._bt_check_order(n)
+        st_of = self._bt_status_refs(n)
+
+        def base(p):
+            parts = [A]
+            if mem is not None:
+                parts.append(eq(Ref(mem.name), Const(dom.index(p.mem))))
+            if p.choice is not None:
+                parts.append(Ref(ch) if p.choice else not_(Ref(ch)))
+            if p.case is not None:
+                parts.append(self._bt_case(n, var, p.case))
+            return parts
+
+        def cond(p, upto):
+            return and_(*base(p), *[eq(st_of(i), Const(s)) for i, s in p.steps[:upto]])
+
+        for j, c in enumerate(n.children):
+            frozen_here = self._bt_frozen_children(j, table, cond, below)
+            prefixes = {}
+            for p in table:
+                for q, (i, _) in enumerate(p.steps):
+                    if i == j:
+                        prefixes.setdefault((p.mem, p.choice, p.case, p.steps[:q]), cond(p, q))
+            act = or_(*prefixes.values()) if prefixes else FALSE
+            saved = dict(self._bt_frozen)
+            if j in frozen_here:
+                for x in M.walk(c):
+                    self._bt_frozen[x.id] = or_(self._bt_frozen.get(x.id, FALSE), frozen_here[j])
+            env = self.node(c, act, env, below)
+            self._bt_frozen = saved if j in frozen_here else self._bt_frozen
+        self._bt_alias_statuses(n)
+        status = case([(cond(p, len(p.steps)), Const(p.status)) for p in table], Const(table[-1].status))
+        if mem is not None:
+            self._after_status.append(lambda: self._bt_latch(n, mem, dom, table, cond, alive))
+        return status, env
+
+    # ------------------------------------------------------------------ parts
+
+    def _bt_choice(self, n) -> str:
+        word = B.choice_name(n)
+        name = self.namer.fresh(f"btch_{n.id}")
+        self.ts.choices.append(ChoiceVar(name, BOOL, f"{n.bt} {n.name}: {word.split('.')[-1]} (time/goal)"))
+        self.types[name] = BOOL
+        self.prov[name] = Provenance("choice", node=n.id, detail=word)
+        return name
+
+    def _bt_case(self, n, var, value):
+        cases = [n.port(f"case_{i}") for i in range(1, B.switch_cases(n.bt) + 1)]
+        if value == OTHER:
+            return and_(*[not_(eq(var, Const(self._bt_val(v)))) for v in dict.fromkeys(cases)])
+        return eq(var, Const(self._bt_val(value)))
+
+    def _bt_val(self, v):
+        return self.ts.symbol_names.get(v, v) if isinstance(v, str) else v
+
+    def _bt_status_refs(self, n):
+        """Child index -> its status expression (aliases where children may be
+        ticked out of index order: forward references)."""
+        if n.bt not in _REORDERING:
+            return lambda i: self._st(n.children[i])
+        names = [self.namer.fresh(f"bst_{c.id}") for c in n.children]
+        self._bt_aliases[n.id] = names
+        return lambda i: Ref(names[i])
+
+    def _bt_alias_statuses(self, n):
+        for name, c in zip(self._bt_aliases.pop(n.id, ()), n.children):
+            d = Define(name, self.types[self.ts.nodes[c.id][0]], self._st(c), f"status of {c.id} (for {n.id})")
+            self.ts.defines.append(d)
+            self.def_by_name[name] = d
+            self.types[name] = d.type
+
+    @staticmethod
+    def _bt_frozen_children(j, table, cond, below) -> dict:
+        """{j: condition that child j is left running untouched} (WhileDoElse;
+        those paths only ticked children before j)."""
+        cs = [cond(p, len(p.steps)) for p in table if j in p.frozen]
+        return {j: and_(below, or_(*cs))} if cs else {}
+
+    def _bt_check_order(self, n):
+        written = [_written(c) for c in n.children]
+        read = [_read(c) for c in n.children]
+        for i, w in enumerate(written):
+            for j, r in enumerate(read):
+                both = sorted(w & r)
+                if i != j and both:
+                    raise BtmError(f"{n.bt} '{n.name}': child {n.children[j].name} reads {', '.join(both)}, "
+                                   f"written by child {n.children[i].name}", n.loc,
+                                   f"{n.bt} may tick its children out of order; the lowering needs "
+                                   "children that do not read what a sibling writes")
+
+    def _bt_latch(self, n, mem, dom, table, cond, alive):
+        st = self._st(n)
+        old = Ref(mem.name)
+        idx = dom.index
+        ran = [(cond(p, len(p.steps)), p) for p in table]
+        halted = and_(eq(st, Const(R)), not_(alive))
+        arms = []
+        for c, p in ran:
+            if p.status == R and idx(B.halted(n, p.new_mem)) != idx(p.new_mem):
+                arms.append((and_(c, halted), Const(idx(B.halted(n, p.new_mem)))))
+            arms.append((c, Const(idx(p.new_mem))))
+        frozen = self._bt_frozen.get(n.id, FALSE)
+        rest = case([(eq(old, Const(i)), Const(idx(B.not_ticked(n, v)))) for i, v in enumerate(dom)
+                     if idx(B.not_ticked(n, v)) != i], old)
+        nxt = case(arms + [(frozen, old)], rest) if frozen != FALSE else case(arms, rest)
+        mem.next = Ref(self.define(f"bt_{n.id}_next", nxt, mem.type, Provenance("memory", node=n.id, detail="btcpp_next")))
+
+
+def _written(node) -> set:
+    out = set()
+    for x in M.walk(node):
+        if isinstance(x, M.Action):
+            out |= {s.var for s in M.statements(x.body) if hasattr(s, "var")}
+    return out
+
+
+def _read(node) -> set:
+    out = set()
+    for x in M.walk(node):
+        if isinstance(x, M.Check):
+            out |= analysis.expr_vars(x.cond)
+        elif isinstance(x, M.Action):
+            for s in M.statements(x.body):
+                for e in (getattr(s, "expr", None), getattr(s, "cond", None), getattr(s, "status", None)):
+                    if e is not None:
+                        out |= analysis.expr_vars(e)
+        elif isinstance(x, M.BtNode) and x.var is not None:
+            out |= analysis.expr_vars(x.var)
+        elif isinstance(x, M.EternalGuard):
+            out |= analysis.expr_vars(x.cond)
+    return out
