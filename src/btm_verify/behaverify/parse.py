@@ -1,0 +1,68 @@
+"""Run BehaVerify's own parser on a .tree file and read back its model as JSON.
+
+BehaVerify (PyPI `behaverify` 1.0.0) is an optional dependency and pulls in
+onnx, onnxruntime, pandas and matplotlib, so it is not imported into
+btm-verify's process: `dump.py` (this package, stdlib + behaverify only) runs
+as a subprocess in a Python that has it and prints the parsed, validated
+model as JSON. The Python is, in order: $BTM_VERIFY_BEHAVERIFY_PYTHON; this
+interpreter if `behaverify` is importable (`pip install 'btm-verify[behaverify]'`);
+BehaVerify's private venv ${XDG_CACHE_HOME:-~/.cache}/btm-verify/behaverify-venv
+(the one scripts/bench_behaverify.py and the tests create).
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from ..errors import BtmError, Location
+
+DUMP = Path(__file__).with_name("dump.py")
+HINT = ("pip install 'btm-verify[behaverify]', or set BTM_VERIFY_BEHAVERIFY_PYTHON to a Python "
+        "that has behaverify 1.0.0")
+
+
+def behaverify_venv() -> Path:
+    """BehaVerify's private virtual environment (shared with scripts/bench_behaverify.py)."""
+    cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return cache / "btm-verify" / "behaverify-venv"
+
+
+def behaverify_python() -> str:
+    """A Python interpreter that can import behaverify, or a BtmError saying how to get one."""
+    given = os.environ.get("BTM_VERIFY_BEHAVERIFY_PYTHON")
+    if given:
+        return given
+    if importlib.util.find_spec("behaverify") is not None:
+        return sys.executable
+    venv = behaverify_venv() / "bin" / "python"
+    if venv.exists():
+        return str(venv)
+    raise BtmError("reading a BehaVerify .tree file needs the behaverify package, which is not installed",
+                   hint=HINT)
+
+
+def parse_tree(path) -> dict:
+    """BehaVerify's parse of the .tree file at `path`, as dump.py's JSON (a dict)."""
+    path = Path(path)
+    if not path.is_file():
+        raise BtmError(f"{path}: no such file", hint="give the path of a BehaVerify .tree file")
+    py = behaverify_python()
+    try:
+        r = subprocess.run([py, str(DUMP), str(path)], capture_output=True, text=True, timeout=600)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise BtmError(f"could not run BehaVerify's parser with {py}: {exc}", hint=HINT) from None
+    try:
+        data = json.loads(r.stdout)
+    except ValueError:
+        last = (r.stderr.strip().splitlines() or ["no output"])[-1]
+        raise BtmError(f"BehaVerify's parser failed ({py}): {last}", hint=HINT) from None
+    if "error" in data:
+        at = data.get("_at")
+        loc = Location(str(path), at[0], at[1]) if at else Location(str(path), 1, 1)
+        raise BtmError(f"BehaVerify rejects the model: {data['error']}", loc,
+                       "fix the .tree file; BehaVerify 1.0.0 would reject it too")
+    return data

@@ -1,0 +1,156 @@
+"""`btm-verify import MODEL.tree` / `check MODEL.tree`: BehaVerify models, verdicts vs BehaVerify's own .smv.
+
+For each BehaVerify model available on this machine, BehaVerify 1.0.0 (installed
+on first use into its own venv, as scripts/bench_behaverify.py does) writes its
+.smv with its own command line (`behaverify nuxmv TREE DIR --generate`), NuSMV
+2.5.4 checks it, and `btm-verify check` of the import must give the same verdict
+for every spec. BehaVerify's examples named in issue 13 (simple_robot,
+light_controller, DrunkenDrone, the SEFM 2023 checklists, the VMCAI 2024
+BlueROV) are not on this machine; the models checked are the fixtures in
+tests/fixtures/behaverify (written for these tests) and the paper drone models
+of ../shared/data/fmas_models that BehaVerify 1.0.0 accepts (tests marked
+`slow`, the only slow ones: BehaVerify alone needs ~20 s to write their .smv).
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from btm_verify.errors import BtmError
+
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = ROOT / "tests" / "fixtures" / "behaverify"
+sys.path.insert(0, str(ROOT / "scripts"))
+import bench_behaverify as bench  # noqa: E402  (its venv installer and max/min rewrite, read-only use)
+
+KINDS = {"INVARSPEC": "invariant", "LTLSPEC": "ltl", "CTLSPEC": "ctl"}
+
+
+@pytest.fixture(scope="module")
+def behaverify():
+    """BehaVerify's console script, installed into its own venv on first use."""
+    return bench.ensure_behaverify()
+
+
+def nusmv() -> str:
+    from btm_verify.engines import find_engine
+
+    return str(find_engine("nusmv").path)
+
+
+def behaverify_verdicts(exe, tree: Path, work: Path) -> list:
+    """[(kind, 'holds'|'violated')] per spec of `tree`, in file order, from BehaVerify's .smv on NuSMV."""
+    r = subprocess.run([str(exe), "nuxmv", str(tree), str(work), "--generate", "--overwrite"],
+                       capture_output=True, text=True)
+    raw = work / "nuxmv" / (tree.stem + ".smv")
+    assert r.returncode == 0 and raw.exists(), r.stderr[-2000:]
+    text, _ = bench.nusmv_compat(raw.read_text())
+    smv = work / "bv.smv"
+    smv.write_text(text)
+    kinds = re.findall(r"^(INVARSPEC|LTLSPEC|CTLSPEC)\b", text, re.M)
+    script = work / "cmds"
+    script.write_text("set on_failure_script_quits 1\ngo\ncheck_ctlspec\ncheck_ltlspec\ncheck_invar\nquit\n")
+    out = subprocess.run([nusmv(), "-source", str(script), str(smv)], capture_output=True, text=True,
+                         timeout=600).stdout
+    found = re.findall(r"^-- (specification|invariant) .* is (true|false)$", out, re.M)
+    # check_ctlspec, check_ltlspec, check_invar: NuSMV answers kind by kind, each in file order
+    order = [i for k in ("CTLSPEC", "LTLSPEC", "INVARSPEC") for i, x in enumerate(kinds) if x == k]
+    assert len(found) == len(kinds), out[-2000:]
+    verdicts = [None] * len(kinds)
+    for i, (_what, val) in zip(order, found):
+        verdicts[i] = (KINDS[kinds[i]], "holds" if val == "true" else "violated")
+    return verdicts
+
+
+def our_verdicts(tree: Path, work: Path) -> list:
+    """[(kind, verdict)] per spec, in order, from `btm-verify check TREE --json` (the CLI)."""
+    out = work / "ours.json"
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "check", str(tree), "--all", "-q",
+                        "--json", str(out)], capture_output=True, text=True, timeout=600)
+    assert r.returncode in (0, 1), r.stderr[-2000:]
+    results = json.loads(out.read_text())["results"]
+    by_name = {x["spec"]: (x["kind"], x["verdict"]) for x in results}
+    return [by_name[f"spec_{k}"] for k in range(1, len(by_name) + 1)]
+
+
+def fmas_models() -> list:
+    shared = ROOT.parent / "shared" / "data" / "fmas_models"
+    return sorted(p for p in shared.glob("*.tree") if "template" not in p.name) if shared.exists() else []
+
+
+@pytest.mark.parametrize("tree", sorted(FIXTURES.glob("*.tree")), ids=lambda p: p.stem)
+def test_fixture_verdicts_equal_behaverify(behaverify, tree, tmp_path):
+    ours = our_verdicts(tree, tmp_path)
+    theirs = behaverify_verdicts(behaverify, tree, tmp_path)
+    assert ours == theirs
+    assert {v for _k, v in ours} == {"holds", "violated"}  # both verdicts occur: the comparison can fail
+
+
+def test_import_writes_readable_bt(behaverify, tmp_path):
+    out = tmp_path / "robot.bt"
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(FIXTURES / "robot.tree"),
+                        "-o", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = out.read_text()
+    assert "forward = move(1)" in text and "repeat twice 2 {" in text
+    assert "parallel both success_on_one {" in text and "enum Mode { idle, busy, done }" in text
+    assert "after(pos, forward) == min(hi, (pos + (1 * step)))" in text  # `pos at 1`, `pos at 0`
+    from btm_verify.dsl import load
+
+    assert len(load(str(out)).specs) == 12
+    # the output policy: a second import over our own file is fine, over the .tree is refused
+    again = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(FIXTURES / "robot.tree"),
+                            "-o", str(out)], capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    src = tmp_path / "copy.tree"
+    src.write_text((FIXTURES / "robot.tree").read_text())
+    bad = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(src), "-o", str(src)],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and src.read_text().startswith("#{")
+
+
+def test_no_counterpart_is_a_located_error(behaverify, tmp_path):
+    from btm_verify.behaverify import import_text
+
+    base = (FIXTURES / "robot.tree").read_text()
+    tree = tmp_path / "past.tree"
+    tree.write_text(base.replace("LTLSPEC { (globally, (finally, (eq, light, 'on'))) }",
+                                 "LTLSPEC { (globally, (once, (eq, light, 'on'))) }"))
+    with pytest.raises(BtmError) as e:
+        import_text(tree)
+    line = e.value.one_line()
+    assert line.startswith(f"{tree}:") and "`once` (past-time LTL) has no counterpart in .bt" in line
+    assert int(line.split(":")[1]) == base.splitlines().index(
+        "    LTLSPEC { (globally, (finally, (eq, light, 'on'))) }") + 1
+    bad = tmp_path / "bad.tree"
+    bad.write_text(base.replace("'idle', 'busy', 'done', 'on', 'off'", "'idle', 'busy'"))
+    with pytest.raises(BtmError) as e:
+        import_text(bad)
+    assert "BehaVerify rejects the model" in e.value.one_line()
+
+
+def test_missing_behaverify_is_one_line(tmp_path):
+    env = dict(os.environ, BTM_VERIFY_BEHAVERIFY_PYTHON=str(tmp_path / "no-python"))
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(FIXTURES / "robot.tree")],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "behaverify" in r.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tree", fmas_models(), ids=lambda p: p.stem)
+def test_fmas_verdicts_equal_behaverify(behaverify, tree, tmp_path):
+    from btm_verify.behaverify.parse import parse_tree
+
+    try:
+        parse_tree(tree)
+    except BtmError as exc:  # BehaVerify 1.0.0 itself rejects the runtime-monitor variant
+        assert "BehaVerify rejects the model" in exc.message
+        return
+    assert our_verdicts(tree, tmp_path) == behaverify_verdicts(behaverify, tree, tmp_path)
