@@ -9,6 +9,7 @@ options that choose this path are in `commands/_shared.py`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Iterable
 
 
@@ -22,6 +23,13 @@ class MonitorOptions:
     translator_path: str | None = None
 
 
+def foreign_format(path) -> str | None:
+    """Which importer reads `path`: "btcpp-xml" (.xml, btcpp/), "behaverify"
+    (.tree, behaverify/), or None for a .bt model. The one place that dispatches."""
+    suffix = Path(str(path)).suffix.lower()
+    return {".xml": "btcpp-xml", ".tree": "behaverify"}.get(suffix)
+
+
 def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = (),
                nodes: Iterable[str] = (), leaves: str | None = None):
     """The checked model of the .bt file at `path` (plus the specs of
@@ -31,10 +39,15 @@ def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[
     from .dsl import load
 
     spec_files = list(spec_files)
-    if str(path).lower().endswith(".xml"):
+    fmt = foreign_format(path)
+    if fmt == "btcpp-xml":
         from .btcpp import load_xml
 
         model = load_xml(path, spec_files, list(nodes), leaves)
+    elif fmt == "behaverify":
+        from .behaverify import load_tree
+
+        model = load_tree(path, spec_files)
     else:
         model = load(str(path), spec_files=spec_files) if spec_files else load(str(path))
     without = list(without_monitors)
