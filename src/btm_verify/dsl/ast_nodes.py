@@ -367,7 +367,7 @@ class TBt(A):
     (dsl/btcpp_kinds.py)."""
 
     kind: str  # the registration ID, e.g. 'ReactiveSequence'
-    ports: list  # [(port name, value AST (Num | BoolLit | Name), loc of the name)]
+    ports: list  # [(port name, value AST (Num | BoolLit | Name) or str (1.5, "map"), loc of the name)]
     name: Optional[str]
     children: list
     loc: Location

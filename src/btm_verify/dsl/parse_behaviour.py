@@ -83,6 +83,10 @@ class BehaviourRules:
                 kids.append(c)
         return TBt(kind, ports, name, kids, self._loc(meta))
 
+    def bt_text(self, ch):
+        """A port value that only time/frame ports take (1.5, "map"): kept as text."""
+        return str(ch[0])
+
     @v_args(meta=True)
     def inverter(self, meta, ch):
         return TDecorator("inverter", ch[0], None, self._loc(meta))

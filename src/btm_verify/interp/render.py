@@ -12,8 +12,8 @@ from ..dsl import model as m
 from ..semantics import Status, Verdict
 from .events import Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped, TickResult, Write
 
-STATUS_STYLE = {Status.SUCCESS: "green", Status.FAILURE: "red", Status.RUNNING: "yellow"}
-STATUS_MARK = {Status.SUCCESS: "✓", Status.FAILURE: "✗", Status.RUNNING: "…"}
+STATUS_STYLE = {Status.SUCCESS: "green", Status.FAILURE: "red", Status.RUNNING: "yellow", Status.SKIPPED: "cyan"}
+STATUS_MARK = {Status.SUCCESS: "✓", Status.FAILURE: "✗", Status.RUNNING: "…", Status.SKIPPED: "↷"}
 VERDICT_STYLE = {Verdict.SAFE: "green", Verdict.UNSAFE: "bold red", Verdict.UNKNOWN: "dim"}
 
 

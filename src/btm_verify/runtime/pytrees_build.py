@@ -154,6 +154,10 @@ class _Gen:
         sub = ind + "    "
         if isinstance(n, (m.Check, m.Action)):
             return f"{self.leaf_class(n)}({name}, {nid}, ctx)"
+        if isinstance(n, m.BtNode):
+            raise BtmError(f"the py_trees build has no {n.bt} (a BehaviorTree.CPP kind): node '{n.name}'", n.loc,
+                           "build py_trees models from py_trees kinds; BT.CPP models: "
+                           "`export --format btcpp`")
         if isinstance(n, m.COMPOSITES):
             kids = "[\n" + "".join(f"{sub}{self.node(c, sub)},\n" for c in n.children) + ind + "]"
             if isinstance(n, m.Parallel):

@@ -13,7 +13,8 @@ from rich.text import Text
 from ..semantics import Status, Verdict
 from .ticktrace import Tick, TickTrace, Write
 
-STATUS_STYLE = {Status.SUCCESS: ("✓", "green"), Status.FAILURE: ("✗", "red"), Status.RUNNING: ("…", "yellow")}
+STATUS_STYLE = {Status.SUCCESS: ("✓", "green"), Status.FAILURE: ("✗", "red"), Status.RUNNING: ("…", "yellow"),
+                Status.SKIPPED: ("↷", "cyan")}
 VERDICT_STYLE = {Verdict.SAFE: "green", Verdict.UNSAFE: "bold red", Verdict.UNKNOWN: "cyan"}
 
 

@@ -27,6 +27,8 @@ class BtNodes:
             if key not in kind.ports and not kind.gate:
                 known = ", ".join(kind.ports) or "none"
                 raise _err(f"{t.kind} has no port '{key}'", loc, f"its ports: {known}")
+            if isinstance(val, str) and kind.ports.get(key, ("ignored",))[0] != IGNORED:
+                raise _err(f"port '{key}' of {t.kind} takes an integer, true/false or a name, not {val}", loc)
             given[key] = (val, loc)
         var = self._bt_switch_var(t, given) if switch_cases(t.kind) else None
         ports = []
