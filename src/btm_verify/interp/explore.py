@@ -146,21 +146,27 @@ def check_ltl(interp: Interpreter, formula, limit: int = 200_000, graph: Graph |
     built-in translator (ltl/translate.py), which the SMV path does not use
     for specs; the emptiness check is a product + SCC search (networkx).
     """
-    import networkx as nx
-
     from ..ltl.abstraction import abstract
     from ..ltl.formula import Not
-    from ..ltl.guards import guard_holds
     from ..ltl.translate import translate
 
     g = graph if graph is not None else explore(interp, limit)
     abs_f, payloads = abstract(formula)
-    names = tuple(payloads)
-    ba = translate(Not(abs_f), atoms=names)
+    ba = translate(Not(abs_f), atoms=tuple(payloads))
     if ba.initial is None or not ba.states:
         return None
-    succ_ba = {q: ba.successors(q) for q in ba.states}
+    dg, parent = _product(interp, g, ba, payloads)
+    return _accepting_lasso(g, dg, parent, ba.accepting)
 
+
+def _product(interp: Interpreter, g: Graph, ba, payloads: dict):
+    """BFS over the product of the (state, tick) structure and the Büchi automaton `ba`:
+    (networkx DiGraph of (state index, tick index, Büchi state) nodes, BFS parent map)."""
+    import networkx as nx
+
+    from ..ltl.guards import guard_holds
+
+    succ_ba = {q: ba.successors(q) for q in ba.states}
     letters = {}
 
     def letter(i, k):
@@ -191,6 +197,13 @@ def check_ltl(interp: Interpreter, formula, limit: int = 200_000, graph: Graph |
             if n2 not in parent:
                 parent[n2] = n
                 queue.append(n2)
+    return dg, parent
+
+
+def _accepting_lasso(g: Graph, dg, parent: dict, accepting) -> Lasso | None:
+    """A lasso through the smallest accepting node of the first non-trivial SCC
+    that has one (BFS prefix, shortest cycle back), or None: the product is empty."""
+    import networkx as nx
 
     def entry(node):
         i, k, _ = node
@@ -198,7 +211,7 @@ def check_ltl(interp: Interpreter, formula, limit: int = 200_000, graph: Graph |
         return (g.states[i], ch, r)
 
     for scc in nx.strongly_connected_components(dg):
-        acc = [n for n in scc if n[2] in ba.accepting]
+        acc = [n for n in scc if n[2] in accepting]
         if not acc:
             continue
         a = min(acc)

@@ -14,7 +14,7 @@ from typing import Callable
 
 from ..dsl import model as m
 from ..errors import InternalError
-from ..semantics import BINARY_OPS, EvalError, c_div, c_mod
+from ..semantics import ACTIVE, BINARY_OPS, EvalError, ExprVisitor, c_div, c_mod
 from ..semantics import in_domain as _in_domain
 
 
@@ -29,10 +29,23 @@ Fn = Callable[[dict, dict], object]
 
 def compile_expr(e: m.Expr, tables: dict) -> Fn:
     """Compile `e` (see module doc)."""
-    if isinstance(e, m.Lit):
+    return _Compiler(tables).visit(e)
+
+
+class _Compiler(ExprVisitor):
+    """One closure per expression kind; `tables` maps table names to `m.Table`s."""
+
+    def __init__(self, tables: dict):
+        self.tables = tables
+
+    def generic_visit(self, e, *args, **kw):
+        raise InternalError(f"interpreter: cannot evaluate {type(e).__name__}")
+
+    def visit_Lit(self, e: m.Lit) -> Fn:
         v = e.value
         return lambda vals, sts: v
-    if isinstance(e, m.Var):
+
+    def visit_Var(self, e: m.Var) -> Fn:
         name = e.name
 
         def var(vals, sts):
@@ -41,8 +54,9 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
             except KeyError:
                 raise InternalError(f"interpreter: unknown variable {name!r}") from None
         return var
-    if isinstance(e, m.Unary):
-        a = compile_expr(e.arg, tables)
+
+    def visit_Unary(self, e: m.Unary) -> Fn:
+        a = self.visit(e.arg)
         if e.op == "not":
             return lambda vals, sts: not a(vals, sts)
         if e.op == "neg":
@@ -50,9 +64,10 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
         if e.op == "abs":
             return lambda vals, sts: abs(a(vals, sts))
         raise InternalError(f"interpreter: unknown unary operator {e.op!r}")
-    if isinstance(e, m.Binary):
-        a = compile_expr(e.left, tables)
-        b = compile_expr(e.right, tables)
+
+    def visit_Binary(self, e: m.Binary) -> Fn:
+        a = self.visit(e.left)
+        b = self.visit(e.right)
         op = e.op
         if op == "and":
             return lambda vals, sts: bool(a(vals, sts)) and bool(b(vals, sts))
@@ -73,21 +88,24 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
                     raise EvalError(f"{exc.message}{where}", e.loc) from None
             return divmod_
         return lambda vals, sts: f(a(vals, sts), b(vals, sts))
-    if isinstance(e, m.Ite):
-        c = compile_expr(e.cond, tables)
-        t = compile_expr(e.then, tables)
-        o = compile_expr(e.other, tables)
+
+    def visit_Ite(self, e: m.Ite) -> Fn:
+        c = self.visit(e.cond)
+        t = self.visit(e.then)
+        o = self.visit(e.other)
         return lambda vals, sts: t(vals, sts) if c(vals, sts) else o(vals, sts)
-    if isinstance(e, m.InSet):
-        elems = [compile_expr(x, tables) for x in e.elems]
+
+    def visit_InSet(self, e: m.InSet) -> Fn:
+        elems = [self.visit(x) for x in e.elems]
         members = e.members
         return lambda vals, sts: tuple(x(vals, sts) for x in elems) in members
-    if isinstance(e, m.TableCall):
+
+    def visit_TableCall(self, e: m.TableCall) -> Fn:
         try:
-            table = tables[e.table]
+            table = self.tables[e.table]
         except KeyError:
             raise InternalError(f"interpreter: unknown table {e.table!r}") from None
-        args = [compile_expr(x, tables) for x in e.args]
+        args = [self.visit(x) for x in e.args]
 
         def call(vals, sts):
             key = tuple(x(vals, sts) for x in args)
@@ -96,7 +114,8 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
                 raise EvalError(f"table {table.name} has no row for {key}", e.loc)
             return v
         return call
-    if isinstance(e, m.Stage):
+
+    def visit_Stage(self, e: m.Stage) -> Fn:
         key = stage_key(e)
 
         def stage(vals, sts):
@@ -105,16 +124,16 @@ def compile_expr(e: m.Expr, tables: dict) -> Fn:
             except KeyError:
                 raise InternalError(f"interpreter: stage {key!r} evaluated without its tick") from None
         return stage
-    if isinstance(e, m.NodeStatus):
+
+    def visit_NodeStatus(self, e: m.NodeStatus) -> Fn:
         node, status = e.node, e.status
 
         def node_status(vals, sts):
             if sts is None:
                 raise InternalError("node-status atom evaluated without a tick")
             s = sts.get(node)
-            return s is not None if status == "active" else s == status
+            return s is not None if status == ACTIVE else s == status
         return node_status
-    raise InternalError(f"interpreter: cannot evaluate {type(e).__name__}")
 
 
 def stage_key(e: m.Stage) -> tuple:

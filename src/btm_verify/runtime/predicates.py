@@ -257,6 +257,17 @@ _C_BIN = {"+": "+", "-": "-", "*": "*", "div": "/", "mod": "%", "<": "<", "<=": 
           "==": "==", "!=": "!="}
 
 
+def _mixed_radix(sizes) -> tuple[int, list[int]]:
+    """(number of points, stride of each digit) of the row-major flat index over `sizes`."""
+    strides = []
+    acc = 1
+    for s in reversed(sizes):
+        strides.append(acc)
+        acc *= s
+    strides.reverse()
+    return acc, strides
+
+
 @dataclass
 class CExpr:
     """Expr → C99 expression text over ints. `var(name)` renders a variable read
@@ -358,17 +369,9 @@ class CExpr:
         ranges = [value_range(x) for x in e.elems]
         sizes = [hi - lo + 1 for lo, hi in ranges]
         params = ", ".join(f"int a{i}" for i in range(k))
-        points = 1
-        for s in sizes:
-            points *= s
+        points, strides = _mixed_radix(sizes)
         enc = [tuple(encode(v, t) for v, t in zip(m, types)) for m in e.members]
         if points <= BITSET_LIMIT:
-            strides = []
-            acc = 1
-            for s in reversed(sizes):
-                strides.append(acc)
-                acc *= s
-            strides.reverse()
             words = [0] * ((points + 63) // 64 or 1)
             n_in = 0
             for m in enc:
@@ -408,9 +411,7 @@ class CExpr:
     def _table_helper(self, name: str, t) -> str:
         ranges = [type_range(p) for p in t.params]
         sizes = [hi - lo + 1 for lo, hi in ranges]
-        n = 1
-        for s in sizes:
-            n *= s
+        n, strides = _mixed_radix(sizes)
         if n > TABLE_LIMIT:
             raise BtmError(f"table {t.name} has {n} keys; too large for a C lookup array")
         for p in t.params:
@@ -420,12 +421,6 @@ class CExpr:
             self.enums[t.result.name] = t.result
         default = 0 if t.default is None else encode(t.default, t.result)
         flat = [default] * n
-        strides = []
-        acc = 1
-        for s in reversed(sizes):
-            strides.append(acc)
-            acc *= s
-        strides.reverse()
         for key, val in t.rows.items():
             ks = [encode(v, p) for v, p in zip(key, t.params)]
             if all(lo <= v <= hi for v, (lo, hi) in zip(ks, ranges)):
