@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""Front-end benchmark (issue 12): load + check, monitors, lowering and .smv
+emission of the committed drone models, each phase timed separately.
+
+    python scripts/bench_front_end.py                      # dense 30x30, 40x40, 50x50
+    python scripts/bench_front_end.py --only 50 --family sparse --repeat 3
+
+Each model runs in a fresh process (so one model's caches do not help the
+next) and the best of --repeat runs is kept. Reported per phase: CPU seconds
+of the process (time.process_time: less sensitive to other jobs on a shared
+machine than wall time, which is reported for the whole run) and the .smv
+size. Writes bench_results/front_end.csv.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+_CHILD = r"""
+import json, sys, time
+from btm_verify.dsl import load
+from btm_verify.monitors.build import build_monitor
+from btm_verify.ir.lower import lower
+from btm_verify.smv.emit import render
+w0 = time.perf_counter()
+c = [time.process_time()]
+m = load(sys.argv[1]); c.append(time.process_time())
+mons = {n: build_monitor(m.monitors[n]) for n in m.monitors}; c.append(time.process_time())
+ts = lower(m, mons); c.append(time.process_time())
+text = render(ts); c.append(time.process_time())
+print(json.dumps({"load_check": c[1] - c[0], "monitors": c[2] - c[1], "lower": c[3] - c[2],
+                  "render": c[4] - c[3], "total": c[4] - c[0], "wall": time.perf_counter() - w0,
+                  "smv_bytes": len(text)}))
+"""
+
+PHASES = ("load_check", "monitors", "lower", "render", "total", "wall")
+
+
+def run_one(model: Path) -> dict:
+    p = subprocess.run([sys.executable, "-c", _CHILD, str(model)], capture_output=True, text=True, cwd=ROOT)
+    if p.returncode != 0:
+        raise SystemExit(f"{model}: failed\n{p.stderr.strip()}")
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", type=int, action="append", help="grid size N (repeatable)")
+    ap.add_argument("--family", default="dense", choices=("dense", "sparse"))
+    ap.add_argument("--repeat", type=int, default=1)
+    args = ap.parse_args()
+    sizes = args.only or [30, 40, 50]
+    rows = []
+    for n in sizes:
+        model = ROOT / "models" / f"drone_{n}x{n}_{args.family}.bt"
+        runs = [run_one(model) for _ in range(max(1, args.repeat))]
+        best = min(runs, key=lambda r: r["total"])
+        rows.append({"model": model.name, **{k: round(best[k], 2) for k in PHASES}, "smv_bytes": best["smv_bytes"]})
+        print(f"{model.name:28} " + "  ".join(f"{k} {rows[-1][k]:6.2f}" for k in PHASES)
+              + f"  smv {best['smv_bytes']:,} B", flush=True)
+    out = ROOT / "bench_results"
+    out.mkdir(exist_ok=True)
+    with open(out / "front_end.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print(f"wrote {out / 'front_end.csv'} (CPU seconds per phase; wall = whole run)")
+
+
+if __name__ == "__main__":
+    main()
