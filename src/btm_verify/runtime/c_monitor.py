@@ -29,16 +29,16 @@ from pathlib import Path
 
 from ..dsl.model import MonitorDecl
 from ..errors import BtmError, InternalError
+from ..semantics import VERDICTS
 from .c_names import c_ident
 from .predicates import CExpr, variables_read
 from .python_monitor import _check_atoms, _describe, monitor_variables
 from .tables import Tables, rows_text, tables
 
-VERDICT_ENUM = """#ifndef BTM_VERDICT_DEFINED
-#define BTM_VERDICT_DEFINED
-typedef enum { BTM_SAFE = 0, BTM_UNSAFE = 1, BTM_UNKNOWN = 2 } btm_verdict_t;
-#endif
-"""
+VERDICT_ENUM = ("#ifndef BTM_VERDICT_DEFINED\n#define BTM_VERDICT_DEFINED\ntypedef enum { "
+                + ", ".join(f"BTM_{v.name} = {i}" for i, v in enumerate(VERDICTS))
+                + " } btm_verdict_t;\n#endif\n")
+"""The verdicts as C enum constants, numbered in `semantics.VERDICTS` order (the driver's "SU?")."""
 
 
 def _uint(bits: int) -> str:

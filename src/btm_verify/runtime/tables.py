@@ -22,7 +22,6 @@ from ..errors import BtmError
 from ..monitors.base import DfaMonitor, SubsetMonitor
 
 TABLE_LIMIT = 1 << 16
-VERDICT_CODE = {"safe": 0, "unsafe": 1, "unknown": 2}
 
 
 def valuation(atoms, letter: int) -> dict:
