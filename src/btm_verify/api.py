@@ -78,13 +78,14 @@ class CheckResult:
 
     @property
     def exit_code(self) -> int:
-        """0 every spec holds, 1 one is violated, 2 an engine fault or an unknown verdict."""
+        """0 every spec holds, 1 one is violated, 2 an engine fault, or (no violation
+        found) an unknown verdict or a spec that timed out."""
         verdicts = {r.result.verdict for r in self.reports}
         if self.fault is not None:
             return 2
         if "violated" in verdicts:
             return 1
-        return 2 if "unknown" in verdicts else 0
+        return 2 if {"unknown", "timeout"} & verdicts else 0
 
 
 def select_specs(model, names: Iterable[str] | None = None) -> list:

@@ -9,6 +9,7 @@ Exit code 0 if every checked spec holds, 1 if one is violated, 2 on any error
 """
 from __future__ import annotations
 
+import sys
 import time
 
 from rich.table import Table
@@ -71,8 +72,11 @@ def run(args) -> int:
         outputs.write_text(smv_out, lowered.smv)
     build_seconds = time.monotonic() - started
     label = Elapsed(f"{engine.name} {engine.version}: checking {first}")
+    lines = ProgressLines(enabled=not err.is_terminal, started=started)
+    lines.start(first)
     with err.status(label):
         def on_progress(done, rest):
+            lines.finish(done, rest[0] if rest else None)
             if rest:
                 label.restart(f"{engine.name} {engine.version}: {done} done, checking {rest[0]}")
 
@@ -99,11 +103,32 @@ def run(args) -> int:
     return result.exit_code
 
 
+class ProgressLines:
+    """On a non-terminal stderr (a log, CI), one line per spec started and finished,
+    with the run's elapsed time and the spec's own (the spinner shows nothing there)."""
+
+    def __init__(self, enabled: bool, started: float):
+        self.enabled, self.started, self.spec_start = enabled, started, started
+
+    def _print(self, text: str) -> None:
+        if self.enabled:
+            print(f"[{time.monotonic() - self.started:8.1f} s] {text}", file=sys.stderr, flush=True)
+
+    def start(self, spec: str) -> None:
+        self.spec_start = time.monotonic()
+        self._print(f"checking {spec}")
+
+    def finish(self, spec: str, following: str | None) -> None:
+        self._print(f"finished {spec} in {time.monotonic() - self.spec_start:.2f} s")
+        if following is not None:
+            self.start(following)
+
+
 def print_summary(console, engine, reports, build_seconds):
     table = Table(title=None, show_edge=False, pad_edge=False)
     for col in ("spec", "kind", "verdict", "method", "seconds", "trace"):
         table.add_column(col)
-    style = {"holds": "green", "violated": "bold red", "unknown": "yellow"}
+    style = {"holds": "green", "violated": "bold red", "unknown": "yellow", "timeout": "yellow"}
     for rep in reports:
         res, trace = rep.result, rep.trace
         verdict = res.verdict if res.verdict != "unknown" or not res.bound else f"unknown (no cex ≤ {res.bound})"

@@ -19,6 +19,11 @@ process group, its output line-buffered (``stdbuf -oL``) so markers arrive when
 they are printed. `timeout` applies to each step. Once the last result is read
 the process is killed: NuSMV frees every BDD on ``quit``, which can take most
 of the wall time on big models.
+
+A property whose step times out gets the verdict "timeout" (its `seconds` =
+the limit) and the run goes on: the process is killed (NuSMV cannot abandon a
+check) and one new process builds the model again for the properties left.
+The build step and the start-up still end the run with an EngineError.
 """
 from __future__ import annotations
 
@@ -70,6 +75,31 @@ def run_batch(engine, smv: Path, props: Sequence[Property], method: str = "auto"
     if not Path(smv).is_file():
         raise EngineError(f"model file {smv} does not exist")
     results: list[PropertyResult] = []
+    while plan:
+        try:
+            _run_once(engine, Path(smv), plan, timeout, results, on_progress, memory_limit)
+            break
+        except _StepTimeout as t:  # that property: "timeout"; a new process for the rest
+            p, m, k = plan[t.step]
+            r = PropertyResult(p.name, p.kind, "timeout", engine.name, m, t.limit, bound=k,
+                               message=f"no verdict within {t.limit:g} s (--timeout)")
+            results.append(r)
+            if on_progress:
+                on_progress(r)
+            plan = plan[t.step + 1:]
+    return results
+
+
+class _StepTimeout(EngineError):
+    """A property's step ran past the timeout (run_batch records it and goes on)."""
+
+    def __init__(self, message: str, step: int, limit: float, partial):
+        super().__init__(message, partial=partial)
+        self.step, self.limit = step, limit
+
+
+def _run_once(engine, smv: Path, plan, timeout, results, on_progress, memory_limit) -> None:
+    """One engine process checking `plan`; results are appended to `results`."""
     with tempfile.TemporaryDirectory(prefix="btmv-") as tmp:
         script = Path(tmp) / "check.cmd"
         write_script(engine, plan, script)
@@ -94,7 +124,6 @@ def run_batch(engine, smv: Path, props: Sequence[Property], method: str = "auto"
         finally:
             _kill(proc)
             reader.join(timeout=5)
-    return results
 
 
 def _read_lines(stream, q: queue.Queue) -> None:
@@ -155,8 +184,10 @@ def _drive(engine, proc, lines: queue.Queue, plan, timeout, results, on_progress
             now, line = lines.get(timeout=wait)
         except queue.Empty:
             _kill(proc)
-            raise EngineError(f"timeout: {engine.name} took longer than {limit:g} s "
-                              f"{_step_name(plan, step)}; process killed", partial=results) from None
+            msg = f"timeout: {engine.name} took longer than {limit:g} s {_step_name(plan, step)}; process killed"
+            if isinstance(step, int):
+                raise _StepTimeout(msg, step, limit, results) from None
+            raise EngineError(msg, partial=results) from None
         if line is None:
             break
         if MARK in line:

@@ -8,7 +8,7 @@ Value = Union[bool, int, str]
 
 KINDS = ("invariant", "ltl", "ctl")
 METHODS = ("auto", "bdd", "bmc", "ic3")
-VERDICTS = ("holds", "violated", "unknown")
+VERDICTS = ("holds", "violated", "unknown", "timeout")  # timeout: no verdict within --timeout
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,8 @@ class PropertyResult:
     """The answer for one property.
 
     verdict: 'holds' | 'violated' | 'unknown' ('unknown' with `bound` set: a bounded
-    method found no counterexample up to `bound` steps).
+    method found no counterexample up to `bound` steps) | 'timeout' (no verdict
+    within the per-property timeout; the other properties were still checked).
     """
 
     name: str

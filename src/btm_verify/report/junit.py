@@ -77,6 +77,9 @@ def junit_suite(check_json: dict, model=None, not_checked=(), fault: str | None 
             else:
                 result = Failure(f"spec {r['spec']} violated (no counterexample printed)", "violated")
             case.result = [result]
+        elif r["verdict"] == "timeout":
+            result = Error(f"spec {r['spec']}: timeout, no verdict ({r.get('message') or 'timed out'})", "timeout")
+            case.result = [result]
         elif r["verdict"] == "unknown":
             bound = f" up to bound {r['bound']}" if r.get("bound") else ""
             result = Error(f"spec {r['spec']}: unknown, no counterexample{bound} (not proven)", "unknown")
