@@ -34,6 +34,8 @@ import random
 from dataclasses import dataclass, field
 
 from btm_verify.dsl import model as m
+from btm_verify.dsl.btcpp_kinds import KINDS as BT_KINDS
+from btm_verify.interp.btcpp import default as bt_default, domain as _bt_domain
 from btm_verify.ltl.buchi import Buchi
 from btm_verify.ltl.formula import Atom, BinOp, Not, UnOp
 from btm_verify.ltl.guards import TRUE_GUARD
@@ -267,7 +269,8 @@ class RandomCase:
 
 
 class _Gen:
-    def __init__(self, rng: random.Random, with_monitors: bool, max_depth: int):
+    def __init__(self, rng: random.Random, with_monitors: bool, max_depth: int, btcpp: bool = False):
+        self.btcpp = btcpp  # also BehaviorTree.CPP / Nav2 kinds (model.BtNode)
         self.r = rng
         self.with_monitors = with_monitors
         self.max_depth = max_depth
@@ -482,6 +485,8 @@ class _Gen:
         r = self.r
         if depth >= self.max_depth or (depth > 0 and r.random() < 0.35) or self.n_nodes > 12:
             return self.leaf()
+        if self.btcpp and r.random() < 0.6:
+            return self.bt_node(depth)
         kinds = ["sequence", "selector", "parallel", "inverter", "force", "repeat", "one_shot",
                  "sequence", "selector", "retry", "timeout", "eternal_guard"]
         kind = r.choice(kinds[:3] if depth == 0 else kinds)
@@ -511,6 +516,34 @@ class _Gen:
             return m.EternalGuard(nid, nid, child, self.bool_expr(1), nid)
         return m.OneShot(nid, nid, child, None,
                          r.choice(["on_completion", "on_successful_completion", "failure_only"]))
+
+    def bt_node(self, depth):
+        """A random BT.CPP/Nav2 node (dsl/btcpp_kinds.py) with random ports."""
+        r = self.r
+        name = r.choice(sorted(BT_KINDS))
+        lo, hi = BT_KINDS[name].children
+        nid = self.new_id(name.lower())
+        var = None
+        if name.startswith("Switch"):
+            var = self.vref(lambda t: isinstance(t, (m.IntType, m.EnumType)))
+            if var is None:
+                name, lo, hi = "Fallback", 1, None
+        kids = tuple(self.node(depth + 1) for _ in range(r.randint(lo, min(hi or 3, lo + 2))))
+        if name in ("RoundRobin", "RecoveryNode") and bt_reorder_conflict(kids):
+            name = "Fallback"  # the lowering refuses children reading a sibling's writes there
+        ports = []
+        for key, (typ, default) in BT_KINDS[name].ports.items():
+            if typ == "int":
+                k = len(kids)
+                ports.append((key, {"success_count": r.choice([-1, 1, k]), "failure_count": r.choice([1, -1, k]),
+                                    "max_failures": r.randint(1, k), "number_of_retries": r.randint(0, 2)}
+                              .get(key, r.choice([1, 2, 3, -1]))))
+            elif typ == "bool":
+                ports.append((key, r.random() < 0.5))
+            elif typ == "case":
+                vals = list(var.type.values())
+                ports.append((key, r.choice(vals)))
+        return m.BtNode(nid, nid, name, kids, tuple(ports), var)
 
     def build(self, seed) -> RandomCase:
         r = self.r
@@ -580,6 +613,15 @@ class _Gen:
         return RandomCase(seed, model, dfa, subset, cat)
 
 
+def bt_reorder_conflict(kids) -> bool:
+    from btm_verify.ir.lower.btcpp import _read, _written
+    return any(i != j and _written(a) & _read(b) for i, a in enumerate(kids) for j, b in enumerate(kids))
+
+
+def bt_domain(node) -> tuple:
+    return _bt_domain(node) if bt_default(node) is not None else ()
+
+
 def state_space_bound(model: m.Model, monitors: dict) -> int:
     """Product of the persistent domains: variables, node memories, monitor states."""
     n = 1
@@ -596,17 +638,19 @@ def state_space_bound(model: m.Model, monitors: dict) -> int:
             n *= node.n + 1
         elif isinstance(node, m.OneShot):
             n *= 3
+        elif isinstance(node, m.BtNode) and bt_domain(node):
+            n *= len(bt_domain(node))
     for mon in monitors.values():
         n *= mon.n_states if isinstance(mon, DfaMonitor) else 2 ** len(mon.buchi.states)
     return n
 
 
 def random_case(seed: int, *, with_monitors: bool = True, max_depth: int = 3,
-                max_states: int = 3000) -> RandomCase:
-    """A random small model (deterministic in `seed`)."""
+                max_states: int = 3000, btcpp: bool = False) -> RandomCase:
+    """A random small model (deterministic in `seed`); `btcpp`: with BT.CPP/Nav2 kinds."""
     for attempt in itertools.count():
-        rng = random.Random(f"{seed}/{attempt}")
-        case = _Gen(rng, with_monitors, max_depth).build(seed)
+        rng = random.Random(f"{seed}/{attempt}" if not btcpp else f"btcpp/{seed}/{attempt}")
+        case = _Gen(rng, with_monitors, max_depth, btcpp).build(seed)
         if state_space_bound(case.model, case.subset) <= max_states:
             return case
 
