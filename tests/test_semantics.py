@@ -99,3 +99,21 @@ def test_visitor_dispatches_by_class_and_default_raises():
     assert V().visit(SubLeaf()) == "leaf"
     with pytest.raises(InternalError):
         V().visit(Other())
+
+
+def test_semantics_imports_no_layer_above_it():
+    """semantics/ is the bottom layer: it imports nothing from dsl/, ir/, interp/ (or any other package module but errors)."""
+    import ast
+    from pathlib import Path
+
+    import btm_verify.semantics as S
+
+    bad = []
+    for p in Path(S.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level >= 2:
+                if (node.module or "").split(".")[0] != "errors":
+                    bad.append(f"{p.name}: from {'.' * node.level}{node.module}")
+            if isinstance(node, ast.Import) and any(a.name.startswith("btm_verify") for a in node.names):
+                bad.append(f"{p.name}: import {[a.name for a in node.names]}")
+    assert not bad, bad
