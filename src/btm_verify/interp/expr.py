@@ -46,14 +46,7 @@ class _Compiler(ExprVisitor):
         return lambda vals, sts: v
 
     def visit_Var(self, e: m.Var) -> Fn:
-        name = e.name
-
-        def var(vals, sts):
-            try:
-                return vals[name]
-            except KeyError:
-                raise InternalError(f"interpreter: unknown variable {name!r}") from None
-        return var
+        return _read(e.name, f"interpreter: unknown variable {e.name!r}")
 
     def visit_Unary(self, e: m.Unary) -> Fn:
         a = self.visit(e.arg)
@@ -117,13 +110,7 @@ class _Compiler(ExprVisitor):
 
     def visit_Stage(self, e: m.Stage) -> Fn:
         key = stage_key(e)
-
-        def stage(vals, sts):
-            try:
-                return vals[key]
-            except KeyError:
-                raise InternalError(f"interpreter: stage {key!r} evaluated without its tick") from None
-        return stage
+        return _read(key, f"interpreter: stage {key!r} evaluated without its tick")
 
     def visit_NodeStatus(self, e: m.NodeStatus) -> Fn:
         node, status = e.node, e.status
@@ -134,6 +121,16 @@ class _Compiler(ExprVisitor):
             s = sts.get(node)
             return s is not None if status == ACTIVE else s == status
         return node_status
+
+
+def _read(key, missing: str) -> Fn:
+    """``values[key]``; a missing key is an InternalError saying `missing`."""
+    def read(vals, sts):
+        try:
+            return vals[key]
+        except KeyError:
+            raise InternalError(missing) from None
+    return read
 
 
 def stage_key(e: m.Stage) -> tuple:
