@@ -24,6 +24,7 @@ nav:
   - Drone scenario and benchmarks: drone-benchmarks.md
   # Topic pages by other helpers: one nav line each, below this comment.
   - Node semantics (py_trees): semantics.md
+  - Node semantics (BehaviorTree.CPP, Nav2): btcpp-semantics.md
   - Reports (HTML, JUnit), spec files, plots: reports.md
   - Campaigns (the check matrix on Dask): campaigns.md
   - The ABC engine (IC3/PDR, AIGER) and the portfolio: engines-abc.md
