@@ -22,8 +22,8 @@ the point: a .bt leaf computes its status at every tick, while a
 StatefulActionNode that completed and was not reset by its parent (e.g.
 WhileDoElse's condition, PipelineSequence's earlier children) returns its
 old status without running user code (action_node.cpp). For other nodes it
-only matters for `isStatusActive(status())` reads, which here change
-nothing but Sequence's skipped-children count (docs/btcpp-semantics.md).
+only matters for `isStatusActive(status())` reads (Sequence's and
+Fallback's skipped-children count), which parents reset anyway.
 
 BT.CPP ticks a node twice in one tick only where the docs say btm-verify
 does not (Repeat/Retry over a child that completes after running): such a
