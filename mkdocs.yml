@@ -28,3 +28,4 @@ nav:
   - Reports (HTML, JUnit), spec files, plots: reports.md
   - Campaigns (the check matrix on Dask): campaigns.md
   - The ABC engine (IC3/PDR, AIGER) and the portfolio: engines-abc.md
+  - Migrating from BehaVerify (import .tree, per-spec timeouts): migrating-from-behaverify.md
