@@ -245,6 +245,11 @@ def test_bt_models_match_interpreter(path, encoding, tmp_path):
     from btm_verify.monitors import build
     model = load(path)
     monitors = {n: build.build_monitor(model.monitors[n], encoding=encoding) for n in used_monitors(model)}
+    if any(isinstance(n, m.BtNode) for n in model.nodes()):  # BT.CPP kinds: the build says it has none
+        from btm_verify.errors import BtmError
+        with pytest.raises(BtmError, match="the py_trees build has no .* BehaviorTree.CPP kind"):
+            build_package(model, monitors, tmp_path, package="btcpp_refused")
+        return
     pkg = import_built(model, monitors, tmp_path)
     for seed in range(3):
         compare_traces(model, monitors, pkg, seed, ticks=40)
