@@ -181,87 +181,16 @@ def has_memory(n, poss) -> bool:
 
 def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
     """(variables whose pre-tick value is observable, variables written somewhere)."""
-    live: set = set()
-    written: set = set()
-
-    def check(e, must):
-        if e is not None:
-            for v in expr_vars(e):
-                if v not in must:
-                    live.add(v)
-
-    def stmts(body, must: frozenset) -> frozenset:
-        for s in body:
-            if isinstance(s, M.Assign):
-                check(s.expr, must)
-                must = must | {s.var}
-                written.add(s.var)
-            elif isinstance(s, M.Choose):
-                must = must | {s.var}
-                written.add(s.var)
-            elif isinstance(s, M.ChooseExpr):
-                for o in s.options:
-                    check(o, must)
-                must = must | {s.var}
-                written.add(s.var)
-            elif isinstance(s, M.If):
-                check(s.cond, must)
-                must = stmts(s.then, must) & stmts(s.other, must)
-            elif isinstance(s, M.MonitorStmt):
-                decl = model.monitors.get(s.monitor)
-                if decl is not None:
-                    for a in decl.atoms.values():
-                        check(a, must)
-                must = must | {s.var}
-                written.add(s.var)
-            elif isinstance(s, M.Return):
-                check(s.status, must)
-        return must
-
-    def node(n, must: frozenset) -> frozenset:
-        if isinstance(n, M.Check):
-            check(n.cond, must)
-            return must
-        if isinstance(n, M.Action):
-            return stmts(n.body, must)
-        if isinstance(n, (M.Sequence, M.Selector, M.Parallel)):
-            if has_memory(n, poss):
-                for c in n.children:
-                    node(c, must)
-                return must
-            cont = {M.Sequence: S, M.Selector: F}.get(type(n))
-            m, result, definite = must, must, True
-            for c in n.children:
-                m = node(c, m)
-                if definite:
-                    result = m
-                if cont is not None:
-                    definite = definite and poss[c.id] == frozenset([cont])
-            return result
-        if isinstance(n, (M.Inverter, M.Force, M.Repeat, M.Retry, M.Timeout)):
-            return node(n.child, must)
-        if isinstance(n, M.OneShot):
-            node(n.child, must)
-            return must
-        if isinstance(n, M.BtNode):  # children run conditionally (a Switch reads its variable first)
-            check(n.var, must)
-            for c in n.children:
-                node(c, must)
-            return must
-        if isinstance(n, M.EternalGuard):  # the guard reads, then the child may not run
-            check(n.cond, must)
-            node(n.child, must)
-            return must
-        raise TypeError(n)
-
+    lv = _Liveness(model, poss)
     prereq = model.prerequisite
     if isinstance(prereq, M.Lit) and prereq.value is True:
         prereq = None
-    check(prereq, frozenset())
-    m = node(model.root, frozenset())
+    lv.check(prereq, frozenset())
+    m = lv.node(model.root, frozenset())
     if prereq is not None:
         m = frozenset()  # the path where the tree is not ticked writes nothing
-    m = stmts(model.environment, m)
+    m = lv.stmts(model.environment, m)
+    live = lv.live
     for v in model.variables:
         if v not in m:
             live.add(v)
@@ -273,4 +202,90 @@ def state_variables(model: M.Model, poss: dict) -> tuple[set, set]:
             live |= expr_vars(spec.expr)
         if spec.formula is not None:
             formula_vars(spec.formula, live)
-    return live, written
+    return live, lv.written
+
+
+class _Liveness:
+    """The must-write pass of `state_variables`: each method takes the set of
+    variables surely written so far in the tick (`must`) and returns it after
+    the construct; a read of a variable not in `must` makes it live."""
+
+    def __init__(self, model: M.Model, poss: dict):
+        self.model = model
+        self.poss = poss
+        self.live: set = set()
+        self.written: set = set()
+
+    def check(self, e, must):
+        if e is not None:
+            for v in expr_vars(e):
+                if v not in must:
+                    self.live.add(v)
+
+    def _write(self, var, must) -> frozenset:
+        self.written.add(var)
+        return must | {var}
+
+    def stmts(self, body, must: frozenset) -> frozenset:
+        for s in body:
+            if isinstance(s, M.Assign):
+                self.check(s.expr, must)
+                must = self._write(s.var, must)
+            elif isinstance(s, M.Choose):
+                must = self._write(s.var, must)
+            elif isinstance(s, M.ChooseExpr):
+                for o in s.options:
+                    self.check(o, must)
+                must = self._write(s.var, must)
+            elif isinstance(s, M.If):
+                self.check(s.cond, must)
+                must = self.stmts(s.then, must) & self.stmts(s.other, must)
+            elif isinstance(s, M.MonitorStmt):
+                decl = self.model.monitors.get(s.monitor)
+                if decl is not None:
+                    for a in decl.atoms.values():
+                        self.check(a, must)
+                must = self._write(s.var, must)
+            elif isinstance(s, M.Return):
+                self.check(s.status, must)
+        return must
+
+    def node(self, n, must: frozenset) -> frozenset:
+        if isinstance(n, M.Check):
+            self.check(n.cond, must)
+            return must
+        if isinstance(n, M.Action):
+            return self.stmts(n.body, must)
+        if isinstance(n, (M.Sequence, M.Selector, M.Parallel)):
+            return self._composite(n, must)
+        if isinstance(n, (M.Inverter, M.Force, M.Repeat, M.Retry, M.Timeout)):
+            return self.node(n.child, must)
+        if isinstance(n, M.OneShot):
+            self.node(n.child, must)
+            return must
+        if isinstance(n, M.BtNode):  # children run conditionally (a Switch reads its variable first)
+            self.check(n.var, must)
+            for c in n.children:
+                self.node(c, must)
+            return must
+        if isinstance(n, M.EternalGuard):  # the guard reads, then the child may not run
+            self.check(n.cond, must)
+            self.node(n.child, must)
+            return must
+        raise TypeError(n)
+
+    def _composite(self, n, must: frozenset) -> frozenset:
+        """A child surely runs only while every earlier sibling surely continued."""
+        if has_memory(n, self.poss):
+            for c in n.children:
+                self.node(c, must)
+            return must
+        cont = {M.Sequence: S, M.Selector: F}.get(type(n))
+        m, result, definite = must, must, True
+        for c in n.children:
+            m = self.node(c, m)
+            if definite:
+                result = m
+            if cont is not None:
+                definite = definite and self.poss[c.id] == frozenset([cont])
+        return result
