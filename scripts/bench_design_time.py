@@ -306,9 +306,10 @@ def _run_check(bt: Path, spec: str, engine: str, method: str, timeout: float, me
                "--method", method, "--timeout", str(timeout), "--json", str(out), "-q"]
         t = time.perf_counter()
         try:
-            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout + 120, cwd=ROOT)
+            # the CLI's --timeout is per step (model build, each check): allow both
+            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=2 * timeout + 120, cwd=ROOT)
         except subprocess.TimeoutExpired:
-            return {"verdict": "timeout", "answered_by": "", "build_s": "", "engine_s": "",
+            return {"verdict": "timeout", "answered_by": "", "build_s": "", "engine_s": "", "cpu_s": "",
                     "wall_s": round(time.perf_counter() - t, 1), "peak_mb": "", "note": "harness timeout"}
         wall = time.perf_counter() - t
         found = re.findall(r"^(\d+) ([\d.]+) ([\d.]+)\s*$", rss.read_text(), re.M) if rss.exists() else []

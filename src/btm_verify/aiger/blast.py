@@ -118,11 +118,20 @@ class Blaster:
             return B.in_range(self.g, raw, lo, hi)
         return B.member_of(self.g, raw, vals)
 
+    def _widths(self, t) -> tuple[int, int]:
+        """(bits of the vector, bits that vary): a type without negative values has a
+        constant 0 sign bit, which needs no latch or input."""
+        if isinstance(t, BoolT):
+            return 1, 1
+        lo, hi = self.interval(t)
+        w = B.width_for(lo, hi)
+        return w, (w - 1 if lo >= 0 else w)
+
     def _fresh_bits(self, name: str, t) -> tuple:
-        n = 1 if isinstance(t, BoolT) else B.width_for(*self.interval(t))
-        lits = [self.g.input(f"{name}[{i}]" if n > 1 else name) for i in range(n)]
+        w, k = self._widths(t)
+        lits = [self.g.input(f"{name}[{i}]" if w > 1 else name) for i in range(k)]
         self.inputs_of[name] = lits
-        return tuple(lits)
+        return tuple(lits) + (FALSE,) * (w - k)
 
     def _wrap(self, bits: tuple, t):
         if isinstance(t, BoolT):
@@ -151,8 +160,8 @@ class Blaster:
             if kind != "state":
                 continue
             t = d.type
-            w = 1 if isinstance(t, BoolT) else B.width_for(*self.interval(t))
-            lat = tuple(g.latch(f"{name}[{i}]" if w > 1 else name) for i in range(w))
+            w, k = self._widths(t)
+            lat = tuple(g.latch(f"{name}[{i}]" if w > 1 else name) for i in range(k)) + (FALSE,) * (w - k)
             init = d.init
             if init is not None and len(init) == 1:
                 xor = self._code_of(init[0], t)
@@ -175,7 +184,8 @@ class Blaster:
         for name, d, scope, lat, xor in self._latches:
             nxt = self._next_bits(name, d, scope, len(lat))
             for b, x, n in zip(lat, xor, nxt):
-                g.set_next(b, g.xor(n, x))
+                if b != FALSE:  # the constant sign bit of a non-negative type is no latch
+                    g.set_next(b, g.xor(n, x))
         for a in self.ts.aux_vars:
             self.symbol_value(a.name)
         for e in self.ts.invars:

@@ -69,6 +69,8 @@ def liveness_output(bl, prop: Property):
     for name, _d, _scope, _lat, _xor in bl._latches:
         v = bl.values[name]
         for i, b in enumerate((v,) if isinstance(v, int) else v.bits):
+            if b in (0, 1):  # a constant bit (the sign of a non-negative type) needs no shadow
+                continue
             shadow = g.latch(f"l2s_{name}[{i}]")
             g.set_next(shadow, g.mux(saving, b, shadow))
             same.append(g.xor(shadow, b) ^ 1)
