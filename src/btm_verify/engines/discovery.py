@@ -55,16 +55,7 @@ def candidates(timeout: float | None = None) -> list[Candidate]:
     takes at most `base.start_timeout(timeout)` seconds."""
     out: list[Candidate] = []
     for name in engine_order():
-        cls = ENGINES[name]
-        paths = cls.default_paths()
-        if not paths:
-            out.append(Candidate(name, None, problem="not found"))
-            continue
-        for p in paths:
-            try:
-                out.append(Candidate(name, p, cls.probe(p, timeout)))
-            except EngineError as exc:
-                out.append(Candidate(name, p, problem=exc.message))
+        out += candidates_for(name, timeout) or [Candidate(name, None, problem="not found")]
     return out
 
 

@@ -64,46 +64,35 @@ def _lit(name, pol):
     return ("l", name, pol)
 
 
-def _mk_and(items):
+def _mk_junction(items, tag, unit, zero):
+    """The flattened conjunction (tag '&', unit TT, zero FF) or disjunction ('|', FF, TT)
+    of `items`: `zero` if an item or a complementary literal pair is, `unit` if empty."""
     out = set()
     for f in items:
-        if f == FF:
-            return FF
-        if f == TT:
+        if f == zero:
+            return zero
+        if f == unit:
             continue
-        if f[0] == "&":
+        if f[0] == tag:
             out |= f[1]
         else:
             out.add(f)
     for f in out:
         if f[0] == "l" and _lit(f[1], not f[2]) in out:
-            return FF
+            return zero
     if not out:
-        return TT
+        return unit
     if len(out) == 1:
         return next(iter(out))
-    return ("&", frozenset(out))
+    return (tag, frozenset(out))
+
+
+def _mk_and(items):
+    return _mk_junction(items, "&", TT, FF)
 
 
 def _mk_or(items):
-    out = set()
-    for f in items:
-        if f == TT:
-            return TT
-        if f == FF:
-            continue
-        if f[0] == "|":
-            out |= f[1]
-        else:
-            out.add(f)
-    for f in out:
-        if f[0] == "l" and _lit(f[1], not f[2]) in out:
-            return TT
-    if not out:
-        return FF
-    if len(out) == 1:
-        return next(iter(out))
-    return ("|", frozenset(out))
+    return _mk_junction(items, "|", FF, TT)
 
 
 def _mk_x(a):
