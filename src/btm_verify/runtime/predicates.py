@@ -19,7 +19,7 @@ Two small compilers share one interval analysis:
   - `table(a1, …, ak)`: a flat array over the parameter domains (at most
     `TABLE_LIMIT` entries), keys outside the domain give the default.
 
-Semantics follow dsl/model.py: `div` truncates toward zero and `mod` has
+Semantics follow semantics/operators.py: `div` truncates toward zero and `mod` has
 the dividend's sign (C's `/` and `%`; Python needs helpers).
 """
 from __future__ import annotations
