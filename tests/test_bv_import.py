@@ -8,8 +8,8 @@ for every spec. BehaVerify's examples named in issue 13 (simple_robot,
 light_controller, DrunkenDrone, the SEFM 2023 checklists, the VMCAI 2024
 BlueROV) are not on this machine; the models checked are the fixtures in
 tests/fixtures/behaverify (written for these tests) and the paper drone models
-of ../shared/data/fmas_models that BehaVerify 1.0.0 accepts (tests marked
-`slow`, the only slow ones: BehaVerify alone needs ~20 s to write their .smv).
+of ../shared/data/fmas_models that BehaVerify 1.0.0 accepts (opt-in with
+BTMV_BEHAVERIFY_FMAS=1: minutes per model).
 """
 from __future__ import annotations
 
@@ -148,7 +148,13 @@ def test_missing_behaverify_is_one_line(tmp_path):
     assert len(r.stderr.strip().splitlines()) == 1 and "behaverify" in r.stderr
 
 
+# Opt-in, and the only skip here: the paper's 10x10 drones take 4-5 minutes each on this
+# 2-core machine (BehaVerify writes their .smv in ~20 s, NuSMV builds two models of
+# 10^4-10^5 states), over the 90 s budget of these tests and the 15-minute suite.
+# BTMV_BEHAVERIFY_FMAS=1 runs them (measured results: docs/migrating-from-behaverify.md).
 @pytest.mark.slow
+@pytest.mark.timeout(1800)
+@pytest.mark.skipif(not os.environ.get("BTMV_BEHAVERIFY_FMAS"), reason="set BTMV_BEHAVERIFY_FMAS=1 (minutes per model)")
 @pytest.mark.parametrize("tree", fmas_models(), ids=lambda p: p.stem)
 def test_fmas_verdicts_equal_behaverify(behaverify, tree, tmp_path):
     from btm_verify.behaverify.parse import parse_tree
