@@ -25,6 +25,7 @@ nav:
   # Topic pages by other helpers: one nav line each, below this comment.
   - Node semantics (py_trees): semantics.md
   - Node semantics (BehaviorTree.CPP, Nav2): btcpp-semantics.md
+  - BehaviorTree.CPP XML import/export, Nav2 specs: btcpp-import.md
   - Reports (HTML, JUnit), spec files, plots: reports.md
   - Campaigns (the check matrix on Dask): campaigns.md
   - The ABC engine (IC3/PDR, AIGER) and the portfolio: engines-abc.md

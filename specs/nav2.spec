@@ -7,7 +7,7 @@
 #                               ComputeAndTrackRoute, FollowPath) succeeded / failed this tick
 #   recovery_running            a recovery action (ClearEntireCostmap, ClearCostmap*,
 #                               Spin, Wait, BackUp, DriveOnHeading, AssistedTeleop) was ticked
-#   tree_failure                the root returned FAILURE
+#   tree_failure / tree_done    the root returned FAILURE / SUCCESS or FAILURE
 #   root_retries_used           the topmost RecoveryNode failed with its retries used up
 #                               (it failed and its recovery branch did not fail or skip)
 #   rr_active_K / rr_done_K     child K (1..4) of the first RoundRobin was ticked / finished
@@ -24,16 +24,17 @@ spec recovery_after_failure = ltl (not recovery_running W nav_failure)
 spec failure_after_retries = invariant tree_failure -> root_retries_used
 
 # the RoundRobin tries every recovery before repeating one: once child i finished,
-# child i is not ticked again before every other child j was ticked (in that tick or later)
-spec round_robin_fair = ltl G ((rr_done_1 -> (rr_active_2 or X (not rr_active_1 W rr_active_2)))
-                         and (rr_done_1 -> (rr_active_3 or X (not rr_active_1 W rr_active_3)))
-                         and (rr_done_1 -> (rr_active_4 or X (not rr_active_1 W rr_active_4)))
-                         and (rr_done_2 -> (rr_active_1 or X (not rr_active_2 W rr_active_1)))
-                         and (rr_done_2 -> (rr_active_3 or X (not rr_active_2 W rr_active_3)))
-                         and (rr_done_2 -> (rr_active_4 or X (not rr_active_2 W rr_active_4)))
-                         and (rr_done_3 -> (rr_active_1 or X (not rr_active_3 W rr_active_1)))
-                         and (rr_done_3 -> (rr_active_2 or X (not rr_active_3 W rr_active_2)))
-                         and (rr_done_3 -> (rr_active_4 or X (not rr_active_3 W rr_active_4)))
-                         and (rr_done_4 -> (rr_active_1 or X (not rr_active_4 W rr_active_1)))
-                         and (rr_done_4 -> (rr_active_2 or X (not rr_active_4 W rr_active_2)))
-                         and (rr_done_4 -> (rr_active_3 or X (not rr_active_4 W rr_active_3))))
+# child i is not ticked again before every other child j was ticked (in that tick or
+# later), within one run of the tree (tree_done: the root returned SUCCESS or FAILURE)
+spec round_robin_fair = ltl G ((rr_done_1 -> (rr_active_2 or tree_done or X (not rr_active_1 W (rr_active_2 or tree_done))))
+                         and (rr_done_1 -> (rr_active_3 or tree_done or X (not rr_active_1 W (rr_active_3 or tree_done))))
+                         and (rr_done_1 -> (rr_active_4 or tree_done or X (not rr_active_1 W (rr_active_4 or tree_done))))
+                         and (rr_done_2 -> (rr_active_1 or tree_done or X (not rr_active_2 W (rr_active_1 or tree_done))))
+                         and (rr_done_2 -> (rr_active_3 or tree_done or X (not rr_active_2 W (rr_active_3 or tree_done))))
+                         and (rr_done_2 -> (rr_active_4 or tree_done or X (not rr_active_2 W (rr_active_4 or tree_done))))
+                         and (rr_done_3 -> (rr_active_1 or tree_done or X (not rr_active_3 W (rr_active_1 or tree_done))))
+                         and (rr_done_3 -> (rr_active_2 or tree_done or X (not rr_active_3 W (rr_active_2 or tree_done))))
+                         and (rr_done_3 -> (rr_active_4 or tree_done or X (not rr_active_3 W (rr_active_4 or tree_done))))
+                         and (rr_done_4 -> (rr_active_1 or tree_done or X (not rr_active_4 W (rr_active_1 or tree_done))))
+                         and (rr_done_4 -> (rr_active_2 or tree_done or X (not rr_active_4 W (rr_active_2 or tree_done))))
+                         and (rr_done_4 -> (rr_active_3 or tree_done or X (not rr_active_4 W (rr_active_3 or tree_done)))))

@@ -57,8 +57,10 @@ def test_names_kept_ids_counted_and_line_comments():
     assert "    Sequence Sequence3 {" in text  # unnamed: ID + counter
     assert "WouldAControllerRecoveryHelp2" in text
     # a condition may succeed or fail, an action also run
-    assert "action GoalUpdated1 { leaf_result := any {success, failure}; return leaf_result }" in text
-    assert "action Spin1 { leaf_result := any {success, failure, running}; return leaf_result }" in text
+    assert ("action GoalUpdated1 { GoalUpdated1_result := any {success, failure}; "
+            "return GoalUpdated1_result }") in text
+    assert "action Spin1 { Spin1_result := any {success, failure, running}; return Spin1_result }" in text
+    assert "update {" in text and "  Spin1_result := success" in text  # reset after every tick
     assert 'RateController RateController1 {  # navigate_to_pose_w_replanning_and_recovery.xml:16 hz="1.0"' in text
 
 
@@ -110,13 +112,15 @@ def test_leaves_side_file_by_id_and_by_name(tmp_path):
     leaves.write_text("blackboard { battery: 0..3 = 3 }\n"
                       "check low = battery == 0\n"
                       "action Spin { battery := max(battery - 1, 0); return success }\n"
-                      "action spin_twice { return running }\n")
+                      "action spin_twice { leaf_result := any {running, failure}; return leaf_result }\n"
+                      "update { battery := any }\n")
     model = load_xml(xml, leaves=str(leaves))
     low, spin, twice = m.children(model.root)
     assert isinstance(low, m.Check) and low.name == "low"
     assert isinstance(spin, m.Action) and spin.name == "Spin1" and len(spin.body) == 2
-    assert isinstance(twice.body[0], m.Return) and twice.body[0].status.value == "running"
+    assert twice.body[0].var == "spin_twice_result" and set(twice.body[0].values) == {"running", "failure"}
     assert "battery" in model.variables
+    assert {s.var for s in model.environment} == {"battery", "spin_twice_result"}  # one update, merged
 
 
 def test_leaves_file_error_is_located_in_the_leaves_file(tmp_path, capsys):
@@ -146,8 +150,8 @@ def test_groot_tree_nodes_model_declares_custom_leaves(tmp_path):
   <BehaviorTree ID="Main"><Fallback><DoorOpen/><OpenDoor/></Fallback></BehaviorTree>
   <TreeNodesModel><Condition ID="DoorOpen"/><Action ID="OpenDoor"/></TreeNodesModel>''')
     text = import_text(xml).text
-    assert "action DoorOpen1 { leaf_result := any {success, failure}; return leaf_result }" in text
-    assert "action OpenDoor1 { leaf_result := any {success, failure, running}; return leaf_result }" in text
+    assert "action DoorOpen1 { DoorOpen1_result := any {success, failure}; return DoorOpen1_result }" in text
+    assert "action OpenDoor1 { OpenDoor1_result := any {success, failure, running}; return OpenDoor1_result }" in text
 
 
 def test_user_node_library(tmp_path):

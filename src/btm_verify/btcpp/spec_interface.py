@@ -6,7 +6,8 @@ fits every tree:
 * `nav_success` / `nav_failure`: a planner or controller leaf (NAV_IDS)
   succeeded / failed in this tick;
 * `recovery_running`: a recovery action (RECOVERY_IDS) was ticked;
-* `tree_failure`: the root returned FAILURE;
+* `tree_failure`: the root returned FAILURE; `tree_done`: SUCCESS or FAILURE
+  (the run for one goal ended; the model then ticks the tree again, a new goal);
 * `root_retries_used`: the topmost RecoveryNode failed without its recovery
   branch failing (or being skipped), i.e. with its retries used up (`true`
   when the tree has no RecoveryNode);
@@ -22,7 +23,7 @@ NAV_IDS = ("ComputePathToPose", "ComputePathThroughPoses", "ComputeRoute", "Comp
 RECOVERY_IDS = ("ClearEntireCostmap", "ClearCostmapExceptRegion", "ClearCostmapAroundRobot",
                 "ClearCostmapAroundPose", "Spin", "Wait", "BackUp", "DriveOnHeading", "AssistedTeleop")
 ROBIN_SLOTS = 4
-NAMES = ("nav_success", "nav_failure", "recovery_running", "tree_failure", "root_retries_used") + tuple(
+NAMES = ("nav_success", "nav_failure", "recovery_running", "tree_failure", "tree_done", "root_retries_used") + tuple(
     f"rr_{w}_{k}" for k in range(1, ROBIN_SLOTS + 1) for w in ("active", "done"))
 
 
@@ -43,7 +44,8 @@ def interface_defines(model, leaf_ids: dict) -> list[str]:
     out = [f"define nav_success = {_any(f'success({i})' for i in nav)}",
            f"define nav_failure = {_any(f'failure({i})' for i in nav)}",
            f"define recovery_running = {_any(f'active({i})' for i in rec)}",
-           f"define tree_failure = failure({model.root.id})"]
+           f"define tree_failure = failure({model.root.id})",
+           f"define tree_done = success({model.root.id}) or failure({model.root.id})"]
     recs = [n for n in nodes if isinstance(n, m.BtNode) and n.bt == "RecoveryNode"]
     if recs:
         r, b = recs[0].id, recs[0].children[1].id
