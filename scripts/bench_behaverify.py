@@ -520,7 +520,7 @@ def _json_verdict(path: Path, spec: str) -> str | None:
 
 COLUMNS = ["grid", "spec", "bv_s", "bv_cpu_s", "bv_mb", "bv_verdict", "ours_s", "ours_cpu_s", "ours_mb",
            "ours_verdict", "speed_ratio", "cpu_ratio", "mem_ratio", "agree", "ours_cli_s", "ours_cli_mb",
-           "ours_cli_verdict", "ours_cli_engine", "cli_ratio", "bv_build_s", "ours_build_s", "bv_smv_kb", "ours_smv_kb", "bv_gen_s",
+           "ours_cli_verdict", "ours_cli_engine", "ours_cli_cpu_s", "cli_ratio", "bv_build_s", "ours_build_s", "bv_smv_kb", "ours_smv_kb", "bv_gen_s",
            "ours_gen_s", "bv_rewrites", "bv_source", "ours_source", "timeout_s", "load_before",
            "notes"]
 
@@ -629,7 +629,7 @@ def main(argv=None) -> int:
             "mem_ratio": ratio(rb.rss_mb, ro.rss_mb, rb, ro) if both or rb.status == "timeout" else "",
             "agree": ("yes" if rb.verdict == ro.verdict else "NO") if both else "",
             "ours_cli_s": fmt_s(rc), "ours_cli_mb": rc.rss_mb, "ours_cli_verdict": rc.verdict,
-            "ours_cli_engine": args.ours_engine,
+            "ours_cli_engine": args.ours_engine, "ours_cli_cpu_s": rc.cpu_s,
             "cli_ratio": ratio(rb.seconds, rc.seconds, rb, rc),  # end-to-end ours / BehaVerify's NuSMV run
             "bv_build_s": rb.build_s, "ours_build_s": ro.build_s,
             "bv_smv_kb": Path(bv["smv"]).stat().st_size // 1024,
