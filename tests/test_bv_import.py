@@ -148,7 +148,39 @@ def test_missing_behaverify_is_one_line(tmp_path):
     assert len(r.stderr.strip().splitlines()) == 1 and "behaverify" in r.stderr
 
 
-# Opt-in, and the only skip here: the paper's 10x10 drones take 4-5 minutes each on this
+def small_drone(dest: Path) -> Path:
+    """The paper's drone template (fmas_models/behaverify_template_design_time.tree) on a 4x4 grid with
+    two one-cell obstacles and a straight-to-the-goal policy (obstacles ignored, so safety fails)."""
+    template = ROOT.parent / "shared" / "data" / "fmas_models" / "behaverify_template_design_time.tree"
+    text = template.read_text()
+    fill = {
+        "REPLACE_CONSTANTS": "min_val := 0, max_val := 3, number_of_obstacles := 2, max_obstacle_size := 0",
+        "REPLACE_FAKE_NETWORK": ("case{(lt, drone_x, destination_x)} result{'right'} "
+                                 "case{(gt, drone_x, destination_x)} result{'left'} "
+                                 "case{(lt, drone_y, destination_y)} result{'up'} "
+                                 "case{(gt, drone_y, destination_y)} result{'down'} result{'no_action'}"),
+        "REPLACE_OBSTACLES": " ".join(f"condition {{(eq, index_var, {i})}} assign{{result{{{v}}}}}"
+                                      for i, v in enumerate((1, 2, 3, 0))),
+        "REPLACE_OBSTACLE_SIZES": " ".join(f"condition {{(eq, index_var, {i})}} assign{{result{{0}}}}"
+                                           for i in range(2)),
+    }
+    for key, value in fill.items():
+        assert text.count(key) == 1
+        text = text.replace(key, value)
+    dest.write_text(text)
+    return dest
+
+
+@pytest.mark.skipif(not (ROOT.parent / "shared" / "data" / "fmas_models").exists(),
+                    reason="the FMAS drone models are not on this machine")  # they are here and in CI
+def test_paper_drone_template_verdicts_equal_behaverify(behaverify, tmp_path):
+    tree = small_drone(tmp_path / "drone_4x4.tree")
+    ours = our_verdicts(tree, tmp_path)
+    assert ours == behaverify_verdicts(behaverify, tree, tmp_path)
+    assert [k for k, _v in ours] == ["invariant", "ltl"]
+
+
+# Opt-in: the paper's 10x10 drones take 4-5 minutes each on this
 # 2-core machine (BehaVerify writes their .smv in ~20 s, NuSMV builds two models of
 # 10^4-10^5 states), over the 90 s budget of these tests and the 15-minute suite.
 # BTMV_BEHAVERIFY_FMAS=1 runs them (measured results: docs/migrating-from-behaverify.md).
