@@ -46,3 +46,26 @@ def test_abc_refuses_smv_files_and_bdds(tmp_path):
         abc.check(tmp_path / "m.smv", [("safety", "invariant")])
     with pytest.raises(BtmError, match="no method 'bdd'"):
         abc.resolve_method("bdd", "invariant")
+
+
+@pytest.fixture(scope="module")
+def crashing_drone():
+    from btm_verify import api
+    return api.lower(str(ROOT / "models" / "drone_10x10.bt"), without_monitors=["collision"])
+
+
+@pytest.mark.parametrize("method", ["pdr", "int", "bmc3", "dprove"])
+def test_every_abc_method_finds_the_confirmed_crash(crashing_drone, method):
+    from btm_verify import api
+    result = api.check(crashing_drone, ["safety"], engine=find_abc(), method=method, timeout=120)
+    (rep,) = result.reports
+    assert result.fault is None and rep.result.verdict == "violated" and rep.result.method == method
+    assert rep.trace is not None and rep.trace.confirmed
+
+
+def test_bmc3_within_too_small_a_bound_is_unknown():
+    from btm_verify import api
+    result = api.check(str(ROOT / "models" / "drone_10x10.bt"), ["safety"], engine=find_abc(),
+                       method="bmc3", bound=3, timeout=120)
+    (rep,) = result.reports
+    assert rep.result.verdict == "unknown" and rep.result.bound == 3 and result.exit_code == 2
