@@ -54,8 +54,8 @@ class BtCpp:
             self._bt_check_order(n)
         st_of = self._bt_status_refs(n)
 
-        def base(p, ticked=True):
-            parts = [A] if ticked else []
+        def base(p):
+            parts = [A]
             if mem is not None:
                 parts.append(eq(Ref(mem.name), Const(dom.index(p.mem))))
             if p.choice is not None:
@@ -82,9 +82,7 @@ class BtCpp:
             env = self.node(c, act, env, below)
             self._bt_frozen = saved if j in frozen_here else self._bt_frozen
         self._bt_alias_statuses(n)
-        def if_ticked(p):  # st_n is the status *if* n is ticked: no A (fewer define cycles)
-            return and_(*base(p, False), *[eq(st_of(i), Const(s)) for i, s in p.steps])
-        status = case([(if_ticked(p), Const(p.status)) for p in table], Const(table[-1].status))
+        status = case([(cond(p, len(p.steps)), Const(p.status)) for p in table], Const(table[-1].status))
         if mem is not None:
             self._after_status.append(lambda: self._bt_latch(n, mem, dom, table, cond, alive))
         return status, env
