@@ -21,7 +21,9 @@ One call of `Interpreter.tick` is one tick (`dsl/model.py`, "Tick semantics"):
    descendants, as py_trees' stop(INVALID) does), else reset — except
    OneShot, whose memory changes only when it completes; monitor states are
    those after the last `commit`. docs/semantics.md has the table of every
-   node kind and the py_trees class it follows.
+   node kind and the py_trees class it follows. BehaviorTree.CPP/Nav2 kinds
+   (`model.BtNode`) keep what their C++ halt() keeps instead (interp/btcpp.py,
+   docs/btcpp-semantics.md).
 """
 from __future__ import annotations
 
