@@ -45,7 +45,8 @@ def case(seed, root, *scripts):
 
 
 def cases():
-    """(name, case, facts {(tick, node): status}, source, on_btcpp)."""
+    """(name, case, facts {(tick, node): status}, source, on_btcpp): BT.CPP's kinds
+    (the issue's surprises), then Nav2's."""
     out = []
     BT = REF + "behaviortree_cpp/"
     a, sa = leaf("c1_a", S)
@@ -92,7 +93,12 @@ def cases():
     out.append(("parallel_fails_when_success_unreachable", case(7, p, sa, sb, sc),
                 {(0, "c7_par"): F, (0, "c7_b"): None},
                 BT + "src/controls/parallel_node.cpp:117 ((children_count - failure_count_) < required)", True))
-    # ------------------------------------------------------------------ Nav2 (interpreter + NuSMV)
+    return out + nav2_cases()
+
+
+def nav2_cases():
+    """Nav2's kinds (not in the wheel): facts derived from the cited lines."""
+    out = []
     NAV = REF + "nav2_behavior_tree/plugins/"
     a, sa = leaf("n1_a", S, R, R)
     b, sb = leaf("n1_b", R, S, S)

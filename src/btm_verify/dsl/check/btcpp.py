@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .. import ast_nodes as P
 from .. import model as m
-from ..btcpp_kinds import BOOL, CASE, IGNORED, INT, KINDS, VAR, switch_cases, threshold
+from ..btcpp_kinds import BOOL, IGNORED, INT, KINDS, VAR, switch_cases, threshold
 from .common import Ctx, _err
 
 
