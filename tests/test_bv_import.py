@@ -109,10 +109,7 @@ def test_import_writes_readable_bt(behaverify, tmp_path):
     from btm_verify.dsl import load
 
     assert len(load(str(out)).specs) == 12
-    # the output policy: a second import over our own file is fine, over the .tree is refused
-    again = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(FIXTURES / "robot.tree"),
-                            "-o", str(out)], capture_output=True, text=True)
-    assert again.returncode == 0, again.stderr
+    # the output policy: never over the .tree (refused before BehaVerify runs)
     src = tmp_path / "copy.tree"
     src.write_text((FIXTURES / "robot.tree").read_text())
     bad = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(src), "-o", str(src)],

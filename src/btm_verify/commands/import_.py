@@ -48,12 +48,12 @@ def _run_behaverify(args) -> int:
     if args.nodes or args.leaves:
         raise BtmError("--nodes and --leaves are for BT.CPP XML, not a BehaVerify .tree file",
                        hint="leave them out")
+    outputs = Outputs([args.file], force=args.force)
+    out = outputs.file(args.output, "-o") if args.output else None  # refused before BehaVerify runs
     imp = import_text(args.file)
-    if not args.output:
+    if out is None:
         sys.stdout.write(imp.text)
         return 0
-    outputs = Outputs([args.file], force=args.force)
-    out = outputs.file(args.output, "-o")
     outputs.write_text(out, imp.text)
     print(f"wrote {out} ({len(imp.text.splitlines())} lines)", file=sys.stderr)
     return 0
