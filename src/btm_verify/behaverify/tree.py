@@ -33,6 +33,10 @@ class Trees:
         for st in self.data["sub_trees"]:
             walk(st["sub_root"])
         self.templates = {name for name, k in uses.items() if k > 1}
+        for a in self.data["action_nodes"]:
+            if a["name"] in self.templates and a["local_variables"] and uses[a["name"]] > 1:
+                self.fail(a, f"local variables of action '{a['name']}', which the tree uses more than once "
+                          "(BehaVerify keeps one copy per use)", "use one action per use")
 
     def node_text(self, n, depth: int) -> list:
         pad = "  " * depth
