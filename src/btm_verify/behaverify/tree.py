@@ -14,12 +14,13 @@ class Trees:
 
     def leaf_uses(self) -> None:
         """Which leaves become templates: leaves with arguments, used twice, or renamed."""
-        uses = Counter()
+        uses, real = Counter(), Counter()
 
         def walk(n):
             kind = n["_"]
             if kind == "leaf_node":
                 uses[n["leaf"]["_ref"]] += 1
+                real[n["leaf"]["_ref"]] += 1
                 if n.get("name") and n["name"] != n["leaf"]["_ref"]:
                     uses[n["leaf"]["_ref"]] += 1
             for c in n.get("children") or []:
@@ -34,7 +35,7 @@ class Trees:
             walk(st["sub_root"])
         self.templates = {name for name, k in uses.items() if k > 1}
         for a in self.data["action_nodes"]:
-            if a["name"] in self.templates and a["local_variables"] and uses[a["name"]] > 1:
+            if a["local_variables"] and real[a["name"]] > 1:
                 self.fail(a, f"local variables of action '{a['name']}', which the tree uses more than once "
                           "(BehaVerify keeps one copy per use)", "use one action per use")
 
