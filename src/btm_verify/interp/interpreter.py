@@ -5,13 +5,13 @@ imports the IR, the SMV emitter or the trace reader, so a counterexample
 replayed through it is checked by code that shares nothing with the code
 that produced it.
 
-One call of `Interpreter.tick` is one tick (`dsl/model.py`, "Tick semantics"):
+One call of `Interpreter.tick` is one tick (`dsl/model/`, "Tick semantics"):
 
 1. the prerequisite (if any) is evaluated on the pre-tick state; if false,
    the tree is not ticked: every status is None and every node memory is
    forgotten exactly as for a node that was not ticked (see below);
 2. else the root is ticked once; nodes follow their docstrings in
-   `dsl/model.py`; statements run in order and each write makes a new
+   `dsl/model/`; statements run in order and each write makes a new
    stage that every later read in the tick sees;
 3. the `environment` statements run (always, also when the prerequisite
    was false) and see the tick's stages;

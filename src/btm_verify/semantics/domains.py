@@ -1,6 +1,6 @@
 """Domain checks: is a value one of a type's values, and how many values a type has.
 
-Works on the checked model's types (dsl/model.py: IntType, BoolType,
+Works on the checked model's types (dsl/model/types.py: IntType, BoolType,
 EnumType, TupleType) and on the IR's (ir/ts.py: IntT, BoolT, EnumT) by their
 shape, without importing either: an integer type has `lo` and `hi` (and
 optionally `sparse`, its exact sorted value set), an enumeration has

@@ -1,4 +1,4 @@
-"""Semantic checker: AST (dsl/ast_nodes.py) → checked `Model` (dsl/model.py).
+"""Semantic checker: AST (dsl/ast_nodes.py) → checked `Model` (dsl/model/).
 
 What it does, in order:
 1. collects every declared name (one namespace for constants, enums and their

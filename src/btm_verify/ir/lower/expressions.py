@@ -1,6 +1,6 @@
 """Lowering of checked model expressions to IR expressions.
 
-`Expressions.expr(e, env)` is an `ExprVisitor` over dsl/model.py's
+`Expressions.expr(e, env)` is an `ExprVisitor` over dsl/model/'s
 expression classes: `env` maps each model variable to the IR expression of
 its latest stage. Operators take their IR names from semantics.TO_IR; `abs`,
 `min` and `max` become `ite`s (folded with the inferred intervals). Set
