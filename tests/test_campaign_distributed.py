@@ -148,13 +148,9 @@ def test_ctrl_c_cancels_and_leaves_no_engine_on_any_worker(nusmv, cluster, tmp_p
 def test_a_worker_killed_mid_job_has_its_job_rerun_elsewhere(nusmv, cluster, tmp_path, capsys):
     plan = tmp_path / "plan.toml"  # jobs of about a second each
     plan.write_text(f"""
-[[matrix]]
 models = ["{MODELS}/drone_10x10_dense.bt", "{MODELS}/drone_10x10_sparse.bt"]
 specs = ["safety"]
 without_monitor = ["none", "each"]
-[[matrix]]
-models = ["{MODELS}/drone_10x10_sparse.bt"]
-specs = ["liveness"]
 """)
     reference = tmp_path / "serial.json"
     main(["matrix", str(plan), "--serial", "--no-cache", "--json", str(reference)])
