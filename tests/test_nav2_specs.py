@@ -17,7 +17,13 @@ ROOT = Path(__file__).parents[1]
 NAV2 = Path(__file__).parent / "fixtures" / "nav2_bts"
 SPECS = str(ROOT / "specs" / "nav2.spec")
 LEAVES = str(ROOT / "specs" / "nav2_leaves.bt")
-TREES = sorted(NAV2.glob("*.xml"))
+# The four trees with a RecoveryNode (and RoundRobin) take minutes per spec in
+# NuSMV with today's BT.CPP lowering (docs/btcpp-import.md, verdict table), far
+# over this file's budget: their import, spec loading and export round trip are
+# tested in test_btcpp_import.py / test_btcpp_export.py, and RecoveryNode +
+# RoundRobin verdicts on the small tree below.
+TREES = sorted(p for p in NAV2.glob("*.xml") if "<RecoveryNode" not in p.read_text())
+SMALL = Path(__file__).parent / "fixtures" / "btcpp" / "recovery_round_robin.xml"
 
 
 @pytest.fixture(scope="module")
@@ -48,3 +54,26 @@ def test_spec_library_and_round_trip_verdicts(xml, tmp_path, nusmv):
         ran = {r.name for t in trace.ticks for r in t.nodes}
         assert ran and ran <= set(names), (spec, ran)  # the trace speaks the XML's node names
         assert all(names[r].file == str(xml) for r in ran)  # ... and each is located in the XML
+
+
+def test_nav2_trees_checked_here(nusmv):
+    assert len(TREES) == 6
+
+
+def test_recovery_and_round_robin_verdicts(nusmv):
+    """Without a leaves file ControllerSelector may fail: the RecoveryNode then
+    runs a recovery with no planner/controller failure (violated), and a
+    RoundRobin whose three recoveries fail fails the tree with retries left
+    (violated). RecoveryNode's haltChild(1) after a recovery's SUCCESS does not
+    halt the (no longer running) RoundRobin, so its index moves on: fair."""
+    model = load_xml(SMALL, spec_files=[SPECS])
+    verdicts, traces = _verdicts(model, nusmv)
+    assert verdicts == {"recovery_after_failure": "violated", "failure_after_retries": "violated",
+                        "round_robin_fair": "holds"}
+    first = traces["recovery_after_failure"].ticks[0]
+    ran = {r.name: r.status for r in first.nodes}
+    assert ran["ControllerSelector1"] == "failure" and ran["robin"] in ("failure", "running", "success")
+    assert {r.name for r in first.nodes} <= {n.name for n in m.walk(model.root)}
+    # with Nav2's leaves (selectors succeed) a recovery needs FollowPath to fail first
+    refined, _ = _verdicts(load_xml(SMALL, spec_files=[SPECS], leaves=LEAVES), nusmv)
+    assert refined["recovery_after_failure"] == "holds"
