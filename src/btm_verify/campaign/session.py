@@ -38,10 +38,10 @@ def check_campaign(args) -> int:
     """`check A.bt B.bt … [--spec …] [--without-monitor each|none|all|NAME …]` as a campaign."""
     from .plan import Part, Plan, Settings, expand
 
-    for option in ("emit_smv", "html"):
+    for option in ("emit_smv", "html", "nodes", "leaves", "interactive"):
         if getattr(args, option, None):
             raise BtmError(f"--{option.replace('_', '-')} takes a single model without monitor settings",
-                           hint="check the models one at a time, or use --json/--junit")
+                           hint="check the models one at a time; a campaign writes --json and --junit")
     if getattr(args, "translator_path", None):
         raise BtmError("--translator-path takes a single model", hint="put the binary on PATH instead")
     # each/none/all are settings of their own; monitor names are removed together
