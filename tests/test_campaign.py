@@ -249,3 +249,10 @@ def test_check_short_form_runs_each_monitor_removed(nusmv, tmp_path, capsys):
     trace = got[("counter", "never_max", ())]["trace"]
     assert trace["confirmed"] is True and trace["file"] == str(EXAMPLES / "counter.bt")
     capsys.readouterr()
+
+
+def test_check_short_form_refuses_single_model_options_in_one_line(tmp_path, capsys):
+    code = main(["check", str(EXAMPLES / "counter.bt"), str(EXAMPLES / "ctl.bt"), "--html", str(tmp_path / "r.html")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and err.startswith("error: --html takes a single model") and len(err.splitlines()) == 1
+    assert not (tmp_path / "r.html").exists()
