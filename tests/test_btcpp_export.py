@@ -101,3 +101,39 @@ def test_export_command_output_policy(tmp_path, capsys):
     assert main(["export", str(xml), "-o", str(xml)]) == 2  # never the input
     capsys.readouterr()
     assert shape(api.load(out)) == shape(api.load(xml))
+
+
+LOADABLE = """
+model loadable
+blackboard { ok: bool = any }
+check ready = ok
+action work { return success }
+action rest { return running }
+subtree guarded = ReactiveSequence { ready; work }
+tree Fallback main { guarded; Repeat(num_cycles: 2) { rest }; RetryUntilSuccessful(num_attempts: 3) { guarded } }
+"""
+
+
+def test_real_behaviortree_cpp_loads_and_ticks_the_export():
+    # the test extra installs the behaviortreepy wheel (real BT.CPP 4); without it nothing loads the XML
+    bt = pytest.importorskip("behaviortreepy")
+    model = loads(LOADABLE, "loadable.bt")
+    factory = bt.BehaviorTreeFactory()
+    ticked = []
+
+    def leaf(name, status):
+        def step(node):
+            ticked.append(node.name())
+            return status
+        return step
+
+    factory.register_simple_stateful_action("work", leaf("work", bt.NodeStatus.SUCCESS),
+                                            leaf("work", bt.NodeStatus.SUCCESS))
+    factory.register_simple_stateful_action("rest", leaf("rest", bt.NodeStatus.RUNNING),
+                                            leaf("rest", bt.NodeStatus.RUNNING))
+    factory.register_simple_stateful_action("ready", leaf("ready", bt.NodeStatus.FAILURE),
+                                            leaf("ready", bt.NodeStatus.FAILURE))
+    factory.register_behavior_tree_from_text(export_xml(model))
+    tree = factory.create_tree("loadable")
+    assert tree.tick_exactly_once() == bt.NodeStatus.RUNNING  # ready fails, so Repeat runs `rest`
+    assert ticked == ["ready", "rest"]
