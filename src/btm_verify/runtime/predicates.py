@@ -24,7 +24,7 @@ the dividend's sign (C's `/` and `%`; Python needs helpers).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 from ..dsl.model import (
     Binary,
@@ -40,6 +40,7 @@ from ..dsl.model import (
     Unary,
     Var,
     VariablesRead,
+    subexpressions,
 )
 from ..errors import BtmError
 from ..semantics import BOOL_RESULT, intervals
@@ -237,19 +238,11 @@ def enum_macro(enum: EnumType, member: str) -> str:
 def enum_types(exprs) -> list[EnumType]:
     """Every enum type the expressions use (variables, literals, set elements), in order."""
     found: dict[str, EnumType] = {}
-
-    def go(e):
-        t = getattr(e, "type", None)
-        if isinstance(t, EnumType):
-            found.setdefault(t.name, t)
-        for f in fields(e):
-            v = getattr(e, f.name)
-            for x in v if isinstance(v, tuple) else (v,):
-                if isinstance(x, Expr):
-                    go(x)
-
     for e in exprs:
-        go(e)
+        for x in subexpressions(e):
+            t = getattr(x, "type", None)
+            if isinstance(t, EnumType):
+                found.setdefault(t.name, t)
     return list(found.values())
 
 

@@ -12,26 +12,15 @@ tick i's definitions (statuses, stages, monitor steps). So:
 """
 from __future__ import annotations
 
-from dataclasses import fields
-
-from ..dsl.model import Expr, MonitorStmt, NodeStatus, Spec, Stage, children
+from ..dsl.model import MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
 from ..errors import EngineError
 from ..ltl.formula import atoms
 from .ticktrace import MonitorUse, NodeRun, Tick, TickTrace, Write
 
 
-def _subexprs(e: Expr):
-    yield e
-    for f in fields(e):
-        v = getattr(e, f.name)
-        for x in v if isinstance(v, tuple) else (v,):
-            if isinstance(x, Expr):
-                yield from _subexprs(x)
-
-
 def _reads_statuses(spec: Spec) -> bool:
     exprs = [spec.expr] if spec.expr is not None else [a.payload for a in atoms(spec.formula)]
-    return any(isinstance(x, (NodeStatus, Stage)) for e in exprs for x in _subexprs(e))  # Stage: after(x)
+    return any(isinstance(x, (NodeStatus, Stage)) for e in exprs for x in subexpressions(e))  # Stage: after(x)
 
 
 class _State:

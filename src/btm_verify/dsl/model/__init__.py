@@ -57,6 +57,7 @@ from .exprs import (  # noqa: F401
     NodeStatus,
     VariablesRead,
     variables_read,
+    subexpressions,
 )
 from .decls import (  # noqa: F401
     Variable,
@@ -128,6 +129,7 @@ __all__ = [
     'NodeStatus',
     'VariablesRead',
     'variables_read',
+    'subexpressions',
     'Variable',
     'Table',
     'MonitorDecl',

@@ -1,7 +1,7 @@
 """Expressions of the checked model (each carries its type), and the one variables-read walker."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Union
 
 from ...errors import Location
@@ -173,3 +173,14 @@ def variables_read(*exprs) -> dict:
         if e is not None:
             v.visit(e)
     return v.vars
+
+
+def subexpressions(e: Expr):
+    """`e` and every expression inside it, in pre-order (fields that hold an
+    `Expr` or a tuple of them)."""
+    yield e
+    for f in fields(e):
+        v = getattr(e, f.name)
+        for x in v if isinstance(v, tuple) else (v,):
+            if isinstance(x, Expr):
+                yield from subexpressions(x)
