@@ -189,3 +189,14 @@ def test_bad_xml_is_one_located_line(tmp_path, capsys, case, body, line, message
         assert err.startswith(f"{xml}:{line}:"), err
         assert message in err and "error:" in err
         assert err.endswith(")"), err  # says what to do
+
+
+def test_switch_variable_declared_from_its_cases(tmp_path):
+    xml = _xml(tmp_path, '''
+  <BehaviorTree ID="Main">
+    <Switch2 variable="{mode}" case_1="docked" case_2="driving"><Wait/><Spin/><BackUp/></Switch2>
+  </BehaviorTree>''')
+    model = load_xml(xml)
+    assert model.root.bt == "Switch2" and model.root.var.name == "mode"
+    assert model.variables["mode"].type.members == ("docked", "driving", "mode_other")  # other = default
+    assert dict(model.root.ports)["case_2"] == "driving"
