@@ -43,7 +43,7 @@ from ..dsl.model import (
     subexpressions,
 )
 from ..errors import BtmError
-from ..semantics import BOOL_RESULT, intervals
+from ..semantics import BOOL_RESULT, ExprVisitor, intervals
 from ..semantics import PY_HELPERS as SEMANTICS_PY_HELPERS
 from .c_names import c_ident, enum_macros
 
@@ -128,7 +128,7 @@ PY_HELPERS = SEMANTICS_PY_HELPERS  # C div/mod for generated Python, defined in 
 
 
 @dataclass
-class PyExpr:
+class PyExpr(ExprVisitor):
     """Expr → Python expression text. `var(name)` renders a variable read."""
 
     var: object = lambda name: f"v[{name!r}]"
@@ -157,55 +157,70 @@ class PyExpr:
         return self.compile(e)
 
     def compile(self, e: Expr) -> str:
-        c = self.compile
-        if isinstance(e, Lit):
-            return repr(e.value)
-        if isinstance(e, Var):
-            return self.var(e.name)
-        if isinstance(e, Unary):
-            if e.op == "not":
-                return f"(not {c(e.arg)})"
-            if e.op == "neg":
-                return f"(-{c(e.arg)})"
-            if e.op == "abs":
-                return f"abs({c(e.arg)})"
-        if isinstance(e, Binary):
-            a, b = c(e.left), c(e.right)
-            op = e.op
-            if op in _PY_BIN:
-                return f"({a} {_PY_BIN[op]} {b})"
-            if op == "and":
-                return f"({a} and {b})"
-            if op == "or":
-                return f"({a} or {b})"
-            if op == "implies":
-                return f"((not {a}) or {b})"
-            if op == "iff":
-                return f"(bool({a}) == bool({b}))"
-            if op in ("min", "max"):
-                return f"{op}({a}, {b})"
-            if op == "div":
-                self.helpers.add("_div")
-                return f"_div({a}, {b})"
-            if op == "mod":
-                self.helpers.add("_mod")
-                return f"_mod({a}, {b})"
-        if isinstance(e, Ite):
-            return f"({c(e.then)} if {c(e.cond)} else {c(e.other)})"
-        if isinstance(e, InSet):
-            k = len(e.elems)
-            if k == 1:
-                members = sorted({m[0] for m in e.members}, key=repr)
-                name = self._const(("set", e.members), lambda: f"frozenset({members!r})")
-                return f"({c(e.elems[0])} in {name})"
-            members = sorted(e.members, key=repr)
-            name = self._const(("set", e.members), lambda: f"frozenset({members!r})")
-            return f"(({', '.join(c(x) for x in e.elems)}) in {name})"
-        if isinstance(e, TableCall):
-            raise BtmError("tables are compiled by PyStatements (need the Model)")
-        if isinstance(e, NodeStatus):
-            raise BtmError("node-status atoms are only allowed in specs", getattr(e, "loc", None))
+        return self.visit(e)
+
+    def generic_visit(self, e, *args, **kw):
         raise BtmError(f"cannot compile {type(e).__name__} to Python")
+
+    def visit_Lit(self, e: Lit) -> str:
+        return repr(e.value)
+
+    def visit_Var(self, e: Var) -> str:
+        return self.var(e.name)
+
+    def visit_Unary(self, e: Unary) -> str:
+        c = self.visit
+        if e.op == "not":
+            return f"(not {c(e.arg)})"
+        if e.op == "neg":
+            return f"(-{c(e.arg)})"
+        if e.op == "abs":
+            return f"abs({c(e.arg)})"
+        return self.generic_visit(e)
+
+    def visit_Binary(self, e: Binary) -> str:
+        a, b = self.visit(e.left), self.visit(e.right)
+        op = e.op
+        if op in _PY_BIN:
+            return f"({a} {_PY_BIN[op]} {b})"
+        if op == "and":
+            return f"({a} and {b})"
+        if op == "or":
+            return f"({a} or {b})"
+        if op == "implies":
+            return f"((not {a}) or {b})"
+        if op == "iff":
+            return f"(bool({a}) == bool({b}))"
+        if op in ("min", "max"):
+            return f"{op}({a}, {b})"
+        if op == "div":
+            self.helpers.add("_div")
+            return f"_div({a}, {b})"
+        if op == "mod":
+            self.helpers.add("_mod")
+            return f"_mod({a}, {b})"
+        return self.generic_visit(e)
+
+    def visit_Ite(self, e: Ite) -> str:
+        c = self.visit
+        return f"({c(e.then)} if {c(e.cond)} else {c(e.other)})"
+
+    def visit_InSet(self, e: InSet) -> str:
+        c = self.visit
+        k = len(e.elems)
+        if k == 1:
+            members = sorted({m[0] for m in e.members}, key=repr)
+            name = self._const(("set", e.members), lambda: f"frozenset({members!r})")
+            return f"({c(e.elems[0])} in {name})"
+        members = sorted(e.members, key=repr)
+        name = self._const(("set", e.members), lambda: f"frozenset({members!r})")
+        return f"(({', '.join(c(x) for x in e.elems)}) in {name})"
+
+    def visit_TableCall(self, e: TableCall) -> str:
+        raise BtmError("tables are compiled by PyStatements (need the Model)")
+
+    def visit_NodeStatus(self, e: NodeStatus) -> str:
+        raise BtmError("node-status atoms are only allowed in specs", getattr(e, "loc", None))
 
 
 class PyModelExpr(PyExpr):
@@ -215,15 +230,13 @@ class PyModelExpr(PyExpr):
         super().__init__(**kw)
         self.tables = tables
 
-    def compile(self, e: Expr) -> str:
-        if isinstance(e, TableCall):
-            t = self.tables[e.table]
-            name = self._const(("table", e.table), lambda: repr(dict(sorted(t.rows.items(), key=repr))))
-            key = "(" + ", ".join(self.compile(a) for a in e.args) + ",)"
-            if t.default is None:
-                return f"{name}[{key}]"
-            return f"{name}.get({key}, {t.default!r})"
-        return super().compile(e)
+    def visit_TableCall(self, e: TableCall) -> str:
+        t = self.tables[e.table]
+        name = self._const(("table", e.table), lambda: repr(dict(sorted(t.rows.items(), key=repr))))
+        key = "(" + ", ".join(self.visit(a) for a in e.args) + ",)"
+        if t.default is None:
+            return f"{name}[{key}]"
+        return f"{name}.get({key}, {t.default!r})"
 
 
 # --------------------------------------------------------------------------- C
@@ -262,7 +275,7 @@ def _mixed_radix(sizes) -> tuple[int, list[int]]:
 
 
 @dataclass
-class CExpr:
+class CExpr(ExprVisitor):
     """Expr → C99 expression text over ints. `var(name)` renders a variable read
     (already normalised: booleans 0/1, enums as member index)."""
 
@@ -296,60 +309,74 @@ class CExpr:
         return self.compile(e)
 
     def compile(self, e: Expr) -> str:
-        c = self.compile
-        if isinstance(e, Lit):
-            if isinstance(e.type, EnumType):
-                self.enums[e.type.name] = e.type
-                return self.macro(e.type, e.value)
-            if isinstance(e.type, BoolType):
-                return "1" if e.value else "0"
-            return str(int(e.value)) if int(e.value) >= 0 else f"({int(e.value)})"
-        if isinstance(e, Var):
-            if isinstance(e.type, EnumType):
-                self.enums[e.type.name] = e.type
-            return self.var(e.name)
-        if isinstance(e, Unary):
-            if e.op == "not":
-                return f"(!{c(e.arg)})"
-            if e.op == "neg":
-                return f"(-{c(e.arg)})"
-            if e.op == "abs":
-                a = c(e.arg)
-                self.uses_minmax = True
-                return f"btm_abs({a})"
-        if isinstance(e, Binary):
-            a, b = c(e.left), c(e.right)
-            op = e.op
-            if op in ("==", "!=") and isinstance(e.left.type, BoolType):
-                return f"((!{a}) {op} (!{b}))"
-            if op in _C_BIN:
-                return f"({a} {_C_BIN[op]} {b})"
-            if op == "and":
-                return f"({a} && {b})"
-            if op == "or":
-                return f"({a} || {b})"
-            if op == "implies":
-                return f"((!{a}) || {b})"
-            if op == "iff":
-                return f"((!{a}) == (!{b}))"
-            if op in ("min", "max"):
-                self.uses_minmax = True
-                return f"btm_{op}({a}, {b})"
-        if isinstance(e, Ite):
-            return f"({c(e.cond)} ? {c(e.then)} : {c(e.other)})"
-        if isinstance(e, InSet):
-            name = self._helper(("set", tuple(x.type for x in e.elems), tuple(value_range(x) for x in e.elems),
-                                 e.members), lambda n: self._set_helper(n, e))
-            return f"{name}({', '.join(c(x) for x in e.elems)})"
-        if isinstance(e, TableCall):
-            t = self.tables.get(e.table)
-            if t is None:
-                raise BtmError(f"table {e.table} unknown to the C compiler")
-            name = self._helper(("table", e.table), lambda n: self._table_helper(n, t))
-            return f"{name}({', '.join(c(x) for x in e.args)})"
-        if isinstance(e, NodeStatus):
-            raise BtmError("node-status atoms are only allowed in specs", getattr(e, "loc", None))
+        return self.visit(e)
+
+    def generic_visit(self, e, *args, **kw):
         raise BtmError(f"cannot compile {type(e).__name__} to C")
+
+    def visit_Lit(self, e: Lit) -> str:
+        if isinstance(e.type, EnumType):
+            self.enums[e.type.name] = e.type
+            return self.macro(e.type, e.value)
+        if isinstance(e.type, BoolType):
+            return "1" if e.value else "0"
+        return str(int(e.value)) if int(e.value) >= 0 else f"({int(e.value)})"
+
+    def visit_Var(self, e: Var) -> str:
+        if isinstance(e.type, EnumType):
+            self.enums[e.type.name] = e.type
+        return self.var(e.name)
+
+    def visit_Unary(self, e: Unary) -> str:
+        c = self.visit
+        if e.op == "not":
+            return f"(!{c(e.arg)})"
+        if e.op == "neg":
+            return f"(-{c(e.arg)})"
+        if e.op == "abs":
+            a = c(e.arg)
+            self.uses_minmax = True
+            return f"btm_abs({a})"
+        return self.generic_visit(e)
+
+    def visit_Binary(self, e: Binary) -> str:
+        a, b = self.visit(e.left), self.visit(e.right)
+        op = e.op
+        if op in ("==", "!=") and isinstance(e.left.type, BoolType):
+            return f"((!{a}) {op} (!{b}))"
+        if op in _C_BIN:
+            return f"({a} {_C_BIN[op]} {b})"
+        if op == "and":
+            return f"({a} && {b})"
+        if op == "or":
+            return f"({a} || {b})"
+        if op == "implies":
+            return f"((!{a}) || {b})"
+        if op == "iff":
+            return f"((!{a}) == (!{b}))"
+        if op in ("min", "max"):
+            self.uses_minmax = True
+            return f"btm_{op}({a}, {b})"
+        return self.generic_visit(e)
+
+    def visit_Ite(self, e: Ite) -> str:
+        c = self.visit
+        return f"({c(e.cond)} ? {c(e.then)} : {c(e.other)})"
+
+    def visit_InSet(self, e: InSet) -> str:
+        name = self._helper(("set", tuple(x.type for x in e.elems), tuple(value_range(x) for x in e.elems),
+                             e.members), lambda n: self._set_helper(n, e))
+        return f"{name}({', '.join(self.visit(x) for x in e.elems)})"
+
+    def visit_TableCall(self, e: TableCall) -> str:
+        t = self.tables.get(e.table)
+        if t is None:
+            raise BtmError(f"table {e.table} unknown to the C compiler")
+        name = self._helper(("table", e.table), lambda n: self._table_helper(n, t))
+        return f"{name}({', '.join(self.visit(x) for x in e.args)})"
+
+    def visit_NodeStatus(self, e: NodeStatus) -> str:
+        raise BtmError("node-status atoms are only allowed in specs", getattr(e, "loc", None))
 
     # -- helpers
 
