@@ -90,33 +90,50 @@ def type_range(typ) -> tuple[int, int]:
 
 def value_range(e: Expr) -> tuple[int, int]:
     """A sound interval [lo, hi] of the C encoding of e's value."""
-    if isinstance(e, Lit):
+    return _RANGE.visit(e)
+
+
+class _Range(ExprVisitor):
+    """value_range, one method per expression kind (semantics.intervals does the arithmetic)."""
+
+    def generic_visit(self, e, *args, **kw):
+        raise BtmError(f"cannot compile expression {type(e).__name__}")
+
+    def visit_Lit(self, e: Lit):
         v = encode(e.value, e.type)
         return v, v
-    if isinstance(e, Var):
+
+    def visit_Var(self, e: Var):
         return type_range(e.type)
-    if isinstance(e, Unary):
+
+    def visit_Unary(self, e: Unary):
         if e.op == "not":
             return intervals.BOOL
         if e.op in intervals.UNARY:
-            return intervals.UNARY[e.op](value_range(e.arg))
+            return intervals.UNARY[e.op](self.visit(e.arg))
         raise BtmError(f"unknown unary operator {e.op}")
-    if isinstance(e, Binary):
+
+    def visit_Binary(self, e: Binary):
         if e.op in BOOL_RESULT:
             return intervals.BOOL
         if e.op in intervals.ARITH:
-            return intervals.ARITH[e.op](value_range(e.left), value_range(e.right))
+            return intervals.ARITH[e.op](self.visit(e.left), self.visit(e.right))
         raise BtmError(f"unknown binary operator {e.op}")
-    if isinstance(e, Ite):
-        a, b = value_range(e.then), value_range(e.other)
+
+    def visit_Ite(self, e: Ite):
+        a, b = self.visit(e.then), self.visit(e.other)
         return min(a[0], b[0]), max(a[1], b[1])
-    if isinstance(e, InSet):
+
+    def visit_InSet(self, e: InSet):
         return 0, 1
-    if isinstance(e, TableCall):
+
+    def visit_TableCall(self, e: TableCall):
         if isinstance(e.type, IntType):
             return e.type.lo, e.type.hi
         return type_range(e.type)
-    raise BtmError(f"cannot compile expression {type(e).__name__}")
+
+
+_RANGE = _Range()
 
 
 # --------------------------------------------------------------------------- Python
