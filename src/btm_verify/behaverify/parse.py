@@ -51,10 +51,10 @@ def parse_tree(path) -> dict:
     if not path.is_file():
         raise BtmError(f"{path}: no such file", hint="give the path of a BehaVerify .tree file")
     py = behaverify_python()
-    try:
-        r = subprocess.run([py, str(DUMP), str(path)], capture_output=True, text=True, timeout=600)
-    except (OSError, subprocess.TimeoutExpired) as exc:
-        raise BtmError(f"could not run BehaVerify's parser with {py}: {exc}", hint=HINT) from None
+    try:  # no time limit: the paper's 10x10 drones take BehaVerify 7 s of CPU, minutes on a busy machine
+        r = subprocess.run([py, str(DUMP), str(path)], capture_output=True, text=True)
+    except OSError as exc:
+        raise BtmError(f"could not run BehaVerify's parser with {py}: {exc.strerror}", hint=HINT) from None
     try:
         data = json.loads(r.stdout)
     except ValueError:
