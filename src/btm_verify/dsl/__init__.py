@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import BtmError, Location
+from ..gc_pause import paused_gc
 from .model import Model
 
 __all__ = ["load", "loads", "Model"]
@@ -30,7 +31,8 @@ def loads(text: str, file: str = "<string>", base_dir: str | Path | None = None,
     if base_dir is None:
         base_dir = Path(file).parent if file and not file.startswith("<") else Path.cwd()
     try:
-        return check(with_spec_files(parse(text, file), Path(base_dir), spec_files), file, Path(base_dir))
+        with paused_gc():  # millions of small objects, no cycles worth collecting meanwhile
+            return check(with_spec_files(parse(text, file), Path(base_dir), spec_files), file, Path(base_dir))
     except RecursionError:
         raise BtmError("the model is nested too deeply", Location(file, 1, 1),
                        "split deep expressions or trees into defines or subtrees") from None

@@ -28,6 +28,7 @@ import sys
 
 from ...dsl import model as M
 from ...errors import InternalError
+from ...gc_pause import paused_gc
 from .. import analysis
 from ..provenance import Provenance
 from ..ts import TRUE, AuxVar, Const, IntT, Ref, eq, TransitionSystem, VarInfo, domain, domain_size, refs, size
@@ -45,7 +46,8 @@ __all__ = ["LowerOptions", "lower"]
 
 
 def lower(model: M.Model, monitors: dict, options: LowerOptions | None = None) -> TransitionSystem:
-    return _Lowerer(model, monitors, options or LowerOptions()).run()
+    with paused_gc():  # many small IR nodes, no cycles worth collecting meanwhile (gc_pause.py)
+        return _Lowerer(model, monitors, options or LowerOptions()).run()
 
 
 class _Lowerer(Stages, Symbols, Expressions, Nodes, BtCpp, Statements, Monitors, Specs):
