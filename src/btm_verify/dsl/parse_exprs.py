@@ -179,11 +179,12 @@ class ExprRules:
                 tuple_items, tuple_loc = [], loc(k)
                 continue  # still expecting an item
             if kind in ("num", "range"):
+                at = loc(k)  # one Location per item: a range's bounds stand at the same place
                 if kind == "num":
-                    item = Num(int(m.group()), loc(k))
+                    item = Num(int(m.group()), at)
                 else:
                     lo, hi = m.group().split("..")
-                    item = RangeE(Num(int(lo), loc(k)), Num(int(hi), loc(k)), loc(k))
+                    item = RangeE(Num(int(lo), at), Num(int(hi), at), at)
                 (items if tuple_items is None else tuple_items).append(item)
                 expect_item = False
             elif kind == "close":
