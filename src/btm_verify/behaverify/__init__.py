@@ -36,7 +36,13 @@ def load_tree(path, spec_files=()):
 
     from ..dsl import loads
 
+    import sys
+
     imp = import_text(path)
+    # BehaVerify models hold table-shaped DEFINEs (the paper drone's policy: a case of ~600
+    # arms) that become nested conditionals; the recursive visitors of dsl/ and ir/ need
+    # more frames than Python's default 1000 for them.
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 20000))
     base = str(Path(path).resolve().parent)
     kw = {"spec_files": list(spec_files)} if spec_files else {}
     model = loads(imp.text, file=f"{path} (imported)", base_dir=base, **kw)
