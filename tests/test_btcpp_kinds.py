@@ -192,3 +192,67 @@ def test_checker_errors_are_located(tree, msg):
         loads(text, "t.bt")
     assert msg in str(e.value)
     assert e.value.loc is not None and e.value.loc.line == 4
+
+
+# --------------------------------------------------------------------------- out-of-order children that write
+
+# RecoveryNode ticks its recovery after the main child or, when the memory says
+# so, before it; RoundRobin(wrap_around) starts anywhere. Children writing
+# variables make each child's status read its own activity, and the activity
+# reads a sibling's status in the other order: a define cycle that once
+# stopped the lowering ("cyclic definition act_Main", Nav2's
+# navigate_w_recovery_and_replanning_only_if_path_becomes_invalid.xml) and sent
+# the AIGER bit-blaster into a RecursionError (models/examples/btcpp.bt).
+CYCLE = """
+model writes_out_of_order
+blackboard { m: Status = success; r: Status = success; g: bool = false; d: Status = success;
+            d2: Status = success; e: Status = success }
+action Main { m := any; return m }
+action Clear { r := any; return r }
+action Goal { g := any; return if g then success else failure }
+action D { d := any; return d }
+action D2 { d2 := any; return d2 }
+action Back { e := any; return e }
+tree RecoveryNode(number_of_retries: 2) Root {
+  PipelineSequence Pipe { Main; RecoveryNode(number_of_retries: 1) Inner { Clear; D } }
+  ReactiveFallback Recover { Goal; RoundRobin(wrap_around: true) Rr { D2; Back } }
+}
+spec inner_both_only_after_failure = invariant (active(D) and active(Clear)) -> (failure(Clear) or success(D))
+spec recovery_branch_only_after_failure = invariant active(Recover) -> (failure(Pipe) or not active(Pipe))
+spec never_fails = invariant not failure(Root)
+spec clear_and_d_never_both = invariant not (active(Clear) and active(D))
+spec rr_one_child_when_first_succeeds = invariant success(D2) -> not active(Back)
+"""
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", ["nusmv", "abc"])
+def test_out_of_order_children_that_write(engine):
+    from btm_verify import api
+    from btm_verify.engines.discovery import find_engine
+    from btm_verify.interp import Interpreter, check_invariant
+
+    model = loads(CYCLE, "t.bt")
+    res = api.check(model, engine=find_engine(engine))
+    assert res.fault is None, res.fault
+    interp = Interpreter(model, {})
+    for r in res.reports:
+        spec = model.specs[r.result.name]
+        want = "holds" if check_invariant(interp, spec.expr) is None else "violated"
+        assert r.result.verdict == want, (engine, spec.name)
+        if want == "violated":
+            assert r.trace is not None and r.trace.confirmed, (engine, spec.name)
+    assert {r.result.verdict for r in res.reports} == {"holds", "violated"}
+
+
+def test_btcpp_example_on_abc_has_verdicts_not_a_traceback():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    proc = subprocess.run([sys.executable, "-m", "btm_verify.cli", "check", "models/examples/btcpp.bt",
+                           "--engine", "abc"], capture_output=True, text=True, timeout=120, cwd=root)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 1, proc.stdout + proc.stderr  # holds/violated as its `# expect:` comments say
+    assert "never_fails" in proc.stdout and "confirmed" in proc.stdout

@@ -23,9 +23,9 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass, field
 
-from ..errors import InternalError
+from ..errors import EngineError, InternalError
 from ..ir.ts import (
-    BoolT, Case, Const, EnumT, IntT, Ite, Member, Op, Ref, StateVar, Temporal, TransitionSystem,
+    BoolT, Case, Const, EnumT, IntT, Ite, Member, Op, Ref, StateVar, Temporal, TransitionSystem, refs,
 )
 from . import bitvec as B
 from .builder import FALSE, TRUE, Aig
@@ -68,8 +68,10 @@ class Blaster:
         self.memo: dict[tuple, object] = {}
         self.constraints: list[int] = []
         self.inputs_of: dict[str, list[int]] = {}  # choice / init / free-next name -> input lits
+        self._cuts: set[str] = set()  # AuxVars built as pinned inputs (_find_cuts)
         self._started = None
         self._declare()
+        self._cuts = self._find_cuts()
         old = sys.getrecursionlimit()
         sys.setrecursionlimit(max(old, 20000))
         try:
@@ -216,6 +218,13 @@ class Blaster:
             kind, d, scope = self.decls[name]
         except KeyError:
             raise InternalError(f"AIGER lowering: unknown symbol {name!r}") from None
+        if name in self._cuts:  # a free input pinned to its expression (its INVAR)
+            bits = self._fresh_bits(name, d.type)
+            self.constraints.append(self._domain_ok(bits, d.type))
+            cut = self.values[name] = self._wrap(bits, d.type)
+            v = self.ev(d.expr, scope)
+            self.constraints.append(self.g.xor(cut, v) ^ 1 if isinstance(d.type, BoolT) else B.eq(self.g, cut, v))
+            return cut
         v = self.ev(d.expr, scope)
         if kind == "aux" and not isinstance(d.type, BoolT):
             lo, hi = self.interval(d.type)
@@ -223,6 +232,24 @@ class Blaster:
                 self.constraints.append(self._domain_ok(B.sext(v, max(len(v), B.width_for(lo, hi))), d.type))
         self.values[name] = v
         return v
+
+    def _find_cuts(self) -> set:
+        """AuxVars to build as free inputs pinned by their INVAR (what they are in
+        SMV), one per cycle of definitions: BT.CPP RecoveryNode/RoundRobin status
+        aliases read each other in different tick orders, never both in one tick.
+        A cycle through DEFINEs only is an error (NuSMV refuses it too)."""
+        main = {k: v for k, v in self.decls.items() if v[2] is self.main and v[0] in ("define", "aux")}
+        edges = {k: sorted(r for r in refs(v[1].expr) if r in main) for k, v in main.items()}
+        cuts: set = set()
+        while True:
+            cycle = _a_cycle(edges, cuts)
+            if cycle is None:
+                return cuts
+            aux = [x for x in cycle if main[x][0] == "aux"]
+            if not aux:
+                raise EngineError(f"the AIGER encoding (ABC) cannot take the cyclic definition {cycle[0]}",
+                                  hint="check this model with NuSMV (--engine nusmv)")
+            cuts.add(aux[0])
 
     def resolve(self, name: str, scope: _Scope):
         if scope.prefix:
@@ -351,3 +378,29 @@ class Blaster:
         if isinstance(t, EnumT):
             return self.names.get(n, n)
         return n
+
+
+def _a_cycle(edges: dict, sinks: set):
+    """One cycle of the graph (a list of names) avoiding `sinks`, or None (iterative DFS)."""
+    state: dict = {}  # name -> 1 on the stack, 2 done
+    for root in edges:
+        if root in state or root in sinks:
+            continue
+        stack, path = [(root, iter(edges[root]))], [root]
+        state[root] = 1
+        while stack:
+            x, it = stack[-1]
+            nxt = next(it, None)
+            if nxt is None:
+                state[x] = 2
+                stack.pop()
+                path.pop()
+            elif nxt in sinks or state.get(nxt) == 2:
+                continue
+            elif state.get(nxt) == 1:
+                return path[path.index(nxt):]
+            else:
+                state[nxt] = 1
+                stack.append((nxt, iter(edges[nxt])))
+                path.append(nxt)
+    return None

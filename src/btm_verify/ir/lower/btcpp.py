@@ -25,7 +25,7 @@ from ...interp import btcpp as B
 from .. import analysis
 from ..btcpp_paths import OTHER, paths
 from ..provenance import Provenance
-from ..ts import BOOL, FALSE, ChoiceVar, Const, Define, IntT, Ref, and_, eq, not_, or_
+from ..ts import BOOL, FALSE, AuxVar, ChoiceVar, Const, Define, IntT, Ref, and_, eq, not_, or_, refs
 from .nodes import case
 
 S, F, R, K = "success", "failure", "running", "skipped"
@@ -116,11 +116,41 @@ class BtCpp:
         return lambda i: Ref(names[i])
 
     def _bt_alias_statuses(self, n):
-        for name, c in zip(self._bt_aliases.pop(n.id, ()), n.children):
-            d = Define(name, self.types[self.ts.nodes[c.id][0]], self._st(c), f"status of {c.id} (for {n.id})")
+        """Define the aliases. A child's status can read its own activity (its
+        writes are guarded by it), which reads a sibling's alias in another
+        tick order: such a define cycle is cut by making the alias a VAR pinned
+        by an INVAR (AuxVar). The memory fixes the order, so the equations have
+        exactly one solution."""
+        names = self._bt_aliases.pop(n.id, ())
+        sts = {name: self.ts.nodes[c.id][0] for name, c in zip(names, n.children)}
+        for name, c in zip(names, n.children):
+            typ, comment = self.types[sts[name]], f"status of {c.id} (for {n.id})"
+            if self._bt_reaches(sts[name], name, sts):
+                self.ts.aux_vars.append(AuxVar(name, typ, self._st(c), comment))  # name is fresh already
+                self.types[name] = typ
+                sts.pop(name)  # a VAR: the cycle stops here
+                continue
+            d = Define(name, typ, self._st(c), comment)
             self.ts.defines.append(d)
             self.def_by_name[name] = d
             self.types[name] = d.type
+
+    def _bt_reaches(self, start, target, pending) -> bool:
+        """Whether define `start` reads `target` through defines and the
+        not yet defined aliases `pending` (alias -> the status it names)."""
+        seen, stack = set(), [start]
+        while stack:
+            x = stack.pop()
+            if x == target:
+                return True
+            if x in seen:
+                continue
+            seen.add(x)
+            if x in pending:
+                stack.append(pending[x])
+            elif x in self.def_by_name:
+                stack.extend(refs(self.def_by_name[x].expr))
+        return False
 
     @staticmethod
     def _bt_frozen_children(j, table, cond, below) -> dict:
