@@ -77,3 +77,24 @@ def test_recovery_and_round_robin_verdicts(nusmv):
     # with Nav2's leaves (selectors succeed) a recovery needs FollowPath to fail first
     refined, _ = _verdicts(load_xml(SMALL, spec_files=[SPECS], leaves=LEAVES), nusmv)
     assert refined["recovery_after_failure"] == "holds"
+
+
+CYCLIC = NAV2 / "navigate_w_recovery_and_replanning_only_if_path_becomes_invalid.xml"
+
+
+@pytest.mark.parametrize("engine", ["nusmv", "abc"])
+def test_recovery_nodes_whose_children_write_lower_and_check(engine):
+    """This tree's RecoveryNodes have leaves that write their status variables:
+    the lowering once stopped with "cyclic definition act_FollowPath1" (status
+    aliases reading each other in the two tick orders). One cheap invariant:
+    the root can fail in the first tick (main and the recovery branch fail),
+    on NuSMV and on ABC, the counterexample confirmed by the interpreter."""
+    from btm_verify.interp import Interpreter, check_invariant
+
+    model = load_xml(CYCLIC, spec_files=[SPECS], leaves=LEAVES)
+    res = api.check(model, specs=["failure_after_retries"], engine=find_engine(engine))
+    assert res.fault is None, res.fault
+    (r,) = res.reports
+    want = "holds" if check_invariant(Interpreter(model, {}), model.specs[r.result.name].expr) is None else "violated"
+    assert r.result.verdict == want == "violated"
+    assert r.trace.confirmed and len(r.trace.ticks) == 1
