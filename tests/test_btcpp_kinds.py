@@ -256,3 +256,23 @@ def test_btcpp_example_on_abc_has_verdicts_not_a_traceback():
     assert "Traceback" not in proc.stderr, proc.stderr
     assert proc.returncode == 1, proc.stdout + proc.stderr  # holds/violated as its `# expect:` comments say
     assert "never_fails" in proc.stdout and "confirmed" in proc.stdout
+
+
+def test_bit_blaster_cuts_an_aux_cycle_and_refuses_a_define_cycle():
+    """A cycle through an AuxVar (x = v & !y, y = x & !v: one solution, x = v)
+    is cut there, x built as an input pinned to its expression (its SMV
+    meaning); a cycle of DEFINEs only is a one-line EngineError naming one."""
+    from btm_verify.aiger.blast import Blaster
+    from btm_verify.errors import EngineError
+    from btm_verify.ir.ts import BOOL, AuxVar, Define, Ref, StateVar, TransitionSystem, and_, not_
+
+    v = StateVar("v", BOOL, None, Ref("v"))
+    x = and_(Ref("v"), not_(Ref("y")))
+    ts = TransitionSystem("t", state_vars=[v], aux_vars=[AuxVar("x", BOOL, x)],
+                          defines=[Define("y", BOOL, and_(Ref("x"), not_(Ref("v"))))])
+    b = Blaster(ts)
+    assert b._cuts == {"x"}
+    with pytest.raises(EngineError) as e:
+        Blaster(TransitionSystem("t", state_vars=[v], defines=[Define("y", BOOL, and_(Ref("x"), Ref("v"))),
+                                                                Define("x", BOOL, Ref("y"))]))
+    assert "cyclic definition" in e.value.one_line() and "\n" not in e.value.one_line()
