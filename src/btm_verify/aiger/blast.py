@@ -248,7 +248,7 @@ class Blaster:
             aux = [x for x in cycle if main[x][0] == "aux"]
             if not aux:
                 raise EngineError(f"the AIGER encoding (ABC) cannot take the cyclic definition {cycle[0]}",
-                                  hint="check this model with NuSMV (--engine nusmv)")
+                                  hint="check this model with NuSMV: --engine nusmv")
             cuts.add(aux[0])
 
     def resolve(self, name: str, scope: _Scope):
