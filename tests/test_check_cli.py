@@ -124,3 +124,21 @@ def test_option_values_are_checked_before_any_work(tmp_path):
         run = cli(*argv)
         assert run.returncode == 2 and what in run.stderr and run.stderr.count("\n") == 1, (argv, run.stderr)
     assert not (tmp_path / "p").exists()
+
+
+def test_a_case_of_thousands_of_arms_is_checked_not_a_traceback(tmp_path):
+    """Table-shaped definitions (BehaVerify's drone policy is a case of ~600 arms)
+    nest one level per arm; the recursive visitors must not hit Python's default limit."""
+    n = 3000
+    arms = " ".join(f"x == {i}: {i % 3}," for i in range(n))
+    model = tmp_path / "deep.bt"
+    model.write_text(f"model deep\nblackboard {{ x: 0..{n} = 0  y: 0..3 = 0 }}\n"
+                     f"define d = case {{ {arms} else: 3 }}\n"
+                     f"action a {{ y := d; x := any 0..{n}; return success }}\n"
+                     "tree sequence { a }\n"
+                     "spec s = invariant y <= 2\n")
+    proc = subprocess.run([sys.executable, "-m", "btm_verify.cli", "check", str(model)],
+                          capture_output=True, text=True, timeout=300)
+    assert "Traceback" not in proc.stderr
+    assert proc.returncode == 1, proc.stderr  # x == 3000 takes the else arm: y = 3
+    assert "violated" in proc.stdout

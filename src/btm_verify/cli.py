@@ -46,9 +46,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# Models hold table-shaped definitions (a policy `case` of hundreds of arms) that
+# the recursive expression visitors walk one nesting level per arm.
+RECURSION_LIMIT = 20000
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     from .engines.processes import interrupted, unwind_on_signals
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), RECURSION_LIMIT))
     try:
         with unwind_on_signals():  # SIGINT/SIGTERM/SIGHUP: engines killed, temp files removed
             return args._module.run(args)
@@ -57,6 +63,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except InternalError as exc:
         print(f"btm-verify: internal error (a bug in btm-verify, please report it): {exc}", file=sys.stderr)
+        return 2
+    except RecursionError:
+        print("btm-verify: error: the model nests expressions or trees too deeply for this build "
+              "(split deep expressions into defines or tables)", file=sys.stderr)
         return 2
     except BrokenPipeError:  # e.g. piped into `head`
         sys.stderr.close()
