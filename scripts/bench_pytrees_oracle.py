@@ -7,7 +7,7 @@ Every tree of tests/randmodels.py `oracle_case` (all node kinds py_trees has)
 runs on real py_trees and in the interpreter, every node's status in every
 tick compared; the first `--smv-trees` of them (plus btm-verify's own
 success_on_one_or_all_fail) are also checked on NuSMV in batches of 40, as
-tests/test_pytrees_oracle.py does. Prints a table and writes
+tests/interp/test_pytrees_oracle.py does. Prints a table and writes
 bench_results/pytrees_oracle.csv.
 """
 from __future__ import annotations

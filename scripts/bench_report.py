@@ -15,7 +15,7 @@ Builds reports with btm_verify.report (the same code as `check --html`):
   ``check models/drone_10x10.bt --spec safety --without-monitor collision``.
 
 Each page is opened in headless Chromium (the Debian chromium and
-chromium-driver, as in tests/test_report_html.py). Measured in the page:
+chromium-driver, as in tests/report/test_report_html.py). Measured in the page:
 first contentful paint and the end of our script's first drawing
 (``window.btmReport.ready``), both from navigation start; then --steps steps
 with the → key, each timed twice: the page's own work (the key handler plus

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-SMV_DIR = Path(__file__).parent / "smv"
+SMV_DIR = Path(__file__).parent / "fixtures" / "smv"
 
 
 def pytest_configure(config):
@@ -32,5 +32,5 @@ def nusmv():
 
 @pytest.fixture(scope="session")
 def smv_dir() -> Path:
-    """tests/smv: the hand-written .smv models of the engine tests."""
+    """tests/fixtures/smv: the hand-written .smv models of the engine tests."""
     return SMV_DIR

@@ -663,7 +663,7 @@ def random_model(seed: int, **kw) -> m.Model:
 
 @dataclass
 class OracleCase:
-    """A random tree whose leaves follow a per-tick script (tests/test_pytrees_oracle.py).
+    """A random tree whose leaves follow a per-tick script (tests/interp/test_pytrees_oracle.py).
 
     Leaves read only the tick counter `t` (0..ticks, an environment variable
     that the environment advances, saturating at `ticks`): leaf `id` returns

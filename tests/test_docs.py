@@ -29,7 +29,7 @@ def test_readme_is_a_front_door():
 
 
 def test_files_named_in_the_docs_exist():
-    """A module or test the manual names (`dsl/model.py`, `tests/test_lower.py`) is really there."""
+    """A module or test the manual names (`dsl/model.py`, `tests/ir/test_lower.py`) is really there."""
     import re
 
     name = re.compile(r"\b((?:src/btm_verify/)?(?:[a-z_]+/)+[a-z_0-9]+\.(?:py|lark|j2|toml|sh))\b")

@@ -11,6 +11,7 @@ is a located BtmError naming the construct.
 from __future__ import annotations
 
 from ..errors import BtmError, Location
+from ..semantics import EvalError, c_div, c_mod
 
 INFIX = {"add": "+", "sub": "-", "mult": "*", "idiv": "div", "mod": "mod", "and": "and",
          "or": "or", "implies": "->", "equivalent": "<->", "xor": "!=", "xnor": "==",
@@ -35,7 +36,7 @@ _EVAL = {
     "lte": lambda a: a[0] <= a[1], "gte": lambda a: a[0] >= a[1], "lt": lambda a: a[0] < a[1],
     "gt": lambda a: a[0] > a[1], "and": all, "or": any, "not": lambda a: not a[0],
     "if": lambda a: a[1] if a[0] else a[2],
-    "idiv": lambda a: int(a[0] / a[1]), "mod": lambda a: a[0] - a[1] * int(a[0] / a[1]),
+    "idiv": lambda a: c_div(a[0], a[1]), "mod": lambda a: c_mod(a[0], a[1]),
 }
 
 
@@ -85,7 +86,10 @@ class Exprs:
         if name not in _EVAL:
             raise NotConstant
         args = [self.value(v) for v in self.values_of(f)]
-        return _EVAL[name](args)
+        try:
+            return _EVAL[name](args)
+        except EvalError:  # a constant division by zero: left to the engine, as BehaVerify does
+            raise NotConstant from None
 
     def _atom_value(self, cs):
         atom = cs["atom"]

@@ -36,7 +36,8 @@ def behaverify_python() -> str:
     given = os.environ.get("BTM_VERIFY_BEHAVERIFY_PYTHON")
     if given:
         return given
-    if importlib.util.find_spec("behaverify") is not None:
+    spec = importlib.util.find_spec("behaverify")
+    if spec is not None and spec.origin:  # a folder named behaverify on sys.path is no package
         return sys.executable
     venv = behaverify_venv() / "bin" / "python"
     if venv.exists():

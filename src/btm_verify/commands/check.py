@@ -10,6 +10,7 @@ Exit code 0 if every checked spec holds, 1 if one is violated, 2 on any error
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 from rich.table import Table
@@ -80,8 +81,11 @@ def run(args) -> int:
             if rest:
                 label.restart(f"{engine.name} {engine.version}: {done} done, checking {rest[0]}")
 
-        result = api.check(lowered, args.spec, engine=engine, method=args.method, bound=args.bound,
-                           timeout=args.timeout, interactive=args.interactive, on_progress=on_progress)
+        try:
+            result = api.check(lowered, args.spec, engine=engine, method=args.method, bound=args.bound,
+                               timeout=args.timeout, interactive=args.interactive, on_progress=on_progress)
+        finally:
+            lines.close()
     result.build_seconds = build_seconds
     print_summary(console, engine, result.reports, build_seconds)
     if not args.quiet:
@@ -104,24 +108,46 @@ def run(args) -> int:
 
 
 class ProgressLines:
-    """On a non-terminal stderr (a log, CI), one line per spec started and finished,
-    with the run's elapsed time and the spec's own (the spinner shows nothing there)."""
+    """On a non-terminal stderr (a log, CI), a line when a spec has been checking for
+    `QUIET` seconds and one when it finishes, with the run's elapsed time and the spec's
+    own (the spinner shows nothing there). Quick specs stay silent, so a short run's
+    stderr holds only its result or its one error line."""
+
+    QUIET = 2.0
 
     def __init__(self, enabled: bool, started: float):
         self.enabled, self.started, self.spec_start = enabled, started, started
+        self._timer: threading.Timer | None = None
+        self._announced = False
 
     def _print(self, text: str) -> None:
-        if self.enabled:
-            print(f"[{time.monotonic() - self.started:8.1f} s] {text}", file=sys.stderr, flush=True)
+        print(f"[{time.monotonic() - self.started:8.1f} s] {text}", file=sys.stderr, flush=True)
 
-    def start(self, spec: str) -> None:
-        self.spec_start = time.monotonic()
+    def _announce(self, spec: str) -> None:
+        self._announced = True
         self._print(f"checking {spec}")
 
+    def start(self, spec: str) -> None:
+        self.spec_start, self._announced = time.monotonic(), False
+        if self.enabled:
+            self._timer = threading.Timer(self.QUIET, self._announce, (spec,))
+            self._timer.daemon = True
+            self._timer.start()
+
     def finish(self, spec: str, following: str | None) -> None:
-        self._print(f"finished {spec} in {time.monotonic() - self.spec_start:.2f} s")
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
+        if self._announced:
+            self._print(f"finished {spec} in {time.monotonic() - self.spec_start:.2f} s")
         if following is not None:
             self.start(following)
+
+    def close(self) -> None:
+        """Stop a pending announcement (the run ended or failed)."""
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
 
 
 def print_summary(console, engine, reports, build_seconds):

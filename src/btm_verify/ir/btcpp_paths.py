@@ -9,7 +9,7 @@ returns one `Path` per distinct run: what it read, which children it ticked
 with which status, what it returned and the memory it left. The lowering
 turns the paths into SMV definitions (ir/lower/btcpp.py). So the semantics
 of each kind is written once (interp/btcpp.py, checked tick by tick against
-real BT.CPP by tests/test_btcpp_oracle.py on the interpreter *and* NuSMV);
+real BT.CPP by tests/btcpp/test_btcpp_oracle.py on the interpreter *and* NuSMV);
 what the differential tests check on top is this table and its encoding.
 """
 from __future__ import annotations

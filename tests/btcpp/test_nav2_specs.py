@@ -1,0 +1,100 @@
+"""specs/nav2.spec on Nav2's 10 shipped trees with real NuSMV: every tree
+imports and checks the spec library, a second import of its export gives the
+same verdicts, and a violation's tick trace names the XML's nodes (confirmed
+by the interpreter). The verdict table is docs/btcpp-import.md's."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from btm_verify import api
+from btm_verify.btcpp import export_xml, load_xml
+from btm_verify.dsl import model as m
+from btm_verify.engines.discovery import find_engine
+
+ROOT = Path(__file__).parents[2]
+NAV2 = Path(__file__).parents[1] / "fixtures" / "nav2_bts"
+SPECS = str(ROOT / "specs" / "nav2.spec")
+LEAVES = str(ROOT / "specs" / "nav2_leaves.bt")
+# The four trees with a RecoveryNode (and RoundRobin) take minutes per spec in
+# NuSMV with today's BT.CPP lowering (docs/btcpp-import.md, verdict table), far
+# over this file's budget: their import, spec loading and export round trip are
+# tested in test_btcpp_import.py / test_btcpp_export.py, and RecoveryNode +
+# RoundRobin verdicts on the small tree below.
+TREES = sorted(p for p in NAV2.glob("*.xml") if "<RecoveryNode" not in p.read_text())
+SMALL = Path(__file__).parents[1] / "fixtures" / "btcpp" / "recovery_round_robin.xml"
+
+
+@pytest.fixture(scope="module")
+def nusmv():
+    return find_engine("nusmv")
+
+
+def _verdicts(model, engine) -> tuple[dict, dict]:
+    res = api.check(model, engine=engine)
+    assert res.fault is None, res.fault
+    return ({r.result.name: r.result.verdict for r in res.reports},
+            {r.result.name: r.trace for r in res.reports if r.trace is not None})
+
+
+@pytest.mark.parametrize("xml", TREES, ids=lambda p: p.stem)
+def test_spec_library_and_round_trip_verdicts(xml, tmp_path, nusmv):
+    model = load_xml(xml, spec_files=[SPECS], leaves=LEAVES)
+    verdicts, traces = _verdicts(model, nusmv)
+    assert set(verdicts) == {"recovery_after_failure", "failure_after_retries", "round_robin_fair"}
+    assert set(verdicts.values()) <= {"holds", "violated"}
+    exported = tmp_path / "exported.xml"
+    exported.write_text(export_xml(model))
+    again, _ = _verdicts(load_xml(exported, spec_files=[SPECS], leaves=LEAVES), nusmv)
+    assert again == verdicts
+    names = {n.name: n.loc for n in m.walk(model.root)}
+    for spec, trace in traces.items():
+        assert trace.confirmed, spec
+        ran = {r.name for t in trace.ticks for r in t.nodes}
+        assert ran and ran <= set(names), (spec, ran)  # the trace speaks the XML's node names
+        assert all(names[r].file == str(xml) for r in ran)  # ... and each is located in the XML
+
+
+def test_nav2_trees_checked_here(nusmv):
+    assert len(TREES) == 6
+
+
+def test_recovery_and_round_robin_verdicts(nusmv):
+    """Without a leaves file ControllerSelector may fail: the RecoveryNode then
+    runs a recovery with no planner/controller failure (violated), and a
+    RoundRobin whose three recoveries fail fails the tree with retries left
+    (violated). RecoveryNode's haltChild(1) after a recovery's SUCCESS does not
+    halt the (no longer running) RoundRobin, so its index moves on: fair."""
+    model = load_xml(SMALL, spec_files=[SPECS])
+    verdicts, traces = _verdicts(model, nusmv)
+    assert verdicts == {"recovery_after_failure": "violated", "failure_after_retries": "violated",
+                        "round_robin_fair": "holds"}
+    first = traces["recovery_after_failure"].ticks[0]
+    ran = {r.name: r.status for r in first.nodes}
+    assert ran["ControllerSelector1"] == "failure" and ran["robin"] in ("failure", "running", "success")
+    assert {r.name for r in first.nodes} <= {n.name for n in m.walk(model.root)}
+    # with Nav2's leaves (selectors succeed) a recovery needs FollowPath to fail first
+    refined, _ = _verdicts(load_xml(SMALL, spec_files=[SPECS], leaves=LEAVES), nusmv)
+    assert refined["recovery_after_failure"] == "holds"
+
+
+CYCLIC = NAV2 / "navigate_w_recovery_and_replanning_only_if_path_becomes_invalid.xml"
+
+
+@pytest.mark.parametrize("engine", ["nusmv", "abc"])
+def test_recovery_nodes_whose_children_write_lower_and_check(engine):
+    """This tree's RecoveryNodes have leaves that write their status variables:
+    the lowering once stopped with "cyclic definition act_FollowPath1" (status
+    aliases reading each other in the two tick orders). One cheap invariant:
+    the root can fail in the first tick (main and the recovery branch fail),
+    on NuSMV and on ABC, the counterexample confirmed by the interpreter."""
+    from btm_verify.interp import Interpreter, check_invariant
+
+    model = load_xml(CYCLIC, spec_files=[SPECS], leaves=LEAVES)
+    res = api.check(model, specs=["failure_after_retries"], engine=find_engine(engine))
+    assert res.fault is None, res.fault
+    (r,) = res.reports
+    want = "holds" if check_invariant(Interpreter(model, {}), model.specs[r.result.name].expr) is None else "violated"
+    assert r.result.verdict == want == "violated"
+    assert r.trace.confirmed and len(r.trace.ticks) == 1
