@@ -115,8 +115,7 @@ tree Fallback main { guarded; Repeat(num_cycles: 2) { rest }; RetryUntilSuccessf
 
 
 def test_real_behaviortree_cpp_loads_and_ticks_the_export():
-    # the test extra installs the behaviortreepy wheel (real BT.CPP 4); without it nothing loads the XML
-    bt = pytest.importorskip("behaviortreepy")
+    import behaviortreepy as bt  # real BT.CPP 4, a declared test dependency (the test extra)
     model = loads(LOADABLE, "loadable.bt")
     factory = bt.BehaviorTreeFactory()
     ticked = []

@@ -42,7 +42,7 @@ from btm_verify.interp import Interpreter
 from btm_verify.ir.lower import lower
 from btm_verify.smv.emit import render
 
-bt = pytest.importorskip("behaviortreepy")  # the test extra installs it; without it nothing to compare to
+import behaviortreepy as bt  # noqa: E402  real BT.CPP 4, a declared test dependency: missing = a failure, not a skip
 
 N_TREES = 300
 TICKS = 10
