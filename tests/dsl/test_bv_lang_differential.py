@@ -15,12 +15,7 @@ from dataclasses import replace
 import pytest
 
 from btm_verify.dsl import model as m
-from btm_verify.engines import Property
-from btm_verify.interp import Interpreter, check_invariant, check_ltl
-from btm_verify.ir.lower import lower
-from btm_verify.smv.emit import render
-from btm_verify.traces.build import tick_trace
-from btm_verify.traces.confirm import confirm
+from differential_support import assert_nusmv_agrees_with_interpreter
 from randmodels import random_case
 
 pytestmark = pytest.mark.engine
@@ -83,23 +78,7 @@ def test_init_constraints_and_expression_choices_agree(seed, nusmv, tmp_path):
     case = random_case(seed)
     model = _rewrite(case.model, random.Random(seed))
     monitors = case.monitors("dfa")
-    ts = lower(model, monitors)
-    smv = tmp_path / "m.smv"
-    smv.write_text(render(ts))
-    by_name = {r.name: r for r in nusmv.check(smv, [Property(p.name, p.kind) for p in ts.specs])}
-    interp = Interpreter(model, monitors)
-    for p in ts.specs:
-        spec = model.specs[p.spec]
-        if spec.kind == "invariant":
-            expected = "holds" if check_invariant(interp, spec.expr) is None else "violated"
-        else:
-            expected = "holds" if check_ltl(interp, spec.formula) is None else "violated"
-        res = by_name[p.name]
-        assert res.verdict == expected, f"seed {seed} spec {spec.name}: NuSMV {res.verdict}, interpreter {expected}"
-        if res.verdict == "violated":
-            trace = tick_trace(model, ts, res)
-            confirm(model, monitors, trace)
-            assert trace.confirmed
+    assert_nusmv_agrees_with_interpreter(model, monitors, nusmv, tmp_path, f"seed {seed}")
 
 
 def test_the_rewrite_uses_both_features():

@@ -16,12 +16,11 @@ import pytest
 from btm_verify.dsl import loads
 from btm_verify.dsl import model as m
 from btm_verify.engines import Property
-from btm_verify.interp import Interpreter, check_invariant, check_ltl
+from btm_verify.interp import Interpreter, check_invariant
 from btm_verify.ir.lower import lower
 from btm_verify.ltl import formula as L
 from btm_verify.smv.emit import render
-from btm_verify.traces.build import tick_trace
-from btm_verify.traces.confirm import confirm
+from differential_support import assert_nusmv_agrees_with_interpreter
 from randmodels import random_case
 
 SEEDS = range(24)
@@ -64,23 +63,7 @@ def test_stage_specs_nusmv_agrees_with_interpreter(seed, nusmv, tmp_path):
     model = case.model
     model = replace(model, specs=_stage_specs(model, random.Random(seed)))
     monitors = case.monitors("dfa")
-    ts = lower(model, monitors)
-    smv = tmp_path / "m.smv"
-    smv.write_text(render(ts))
-    by_name = {r.name: r for r in nusmv.check(smv, [Property(p.name, p.kind) for p in ts.specs])}
-    results = {p.spec: by_name[p.name] for p in ts.specs}
-    interp = Interpreter(model, monitors)
-    for spec in model.specs.values():
-        if spec.kind == "invariant":
-            expected = "holds" if check_invariant(interp, spec.expr) is None else "violated"
-        else:
-            expected = "holds" if check_ltl(interp, spec.formula) is None else "violated"
-        res = results[spec.name]
-        assert res.verdict == expected, f"seed {seed} spec {spec.name}: NuSMV {res.verdict}, interpreter {expected}"
-        if res.verdict == "violated":
-            trace = tick_trace(model, ts, res)
-            confirm(model, monitors, trace)
-            assert trace.confirmed
+    assert_nusmv_agrees_with_interpreter(model, monitors, nusmv, tmp_path, f"seed {seed}")
 
 
 MODEL = """
