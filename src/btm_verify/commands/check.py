@@ -135,18 +135,17 @@ class ProgressLines:
             self._timer.start()
 
     def finish(self, spec: str, following: str | None) -> None:
-        if self._timer is not None:
-            self._timer.cancel()
-            self._timer = None
+        self.close()
         if self._announced:
             self._print(f"finished {spec} in {time.monotonic() - self.spec_start:.2f} s")
         if following is not None:
             self.start(following)
 
     def close(self) -> None:
-        """Stop a pending announcement (the run ended or failed)."""
+        """Stop a pending announcement; one already being printed is waited for."""
         if self._timer is not None:
             self._timer.cancel()
+            self._timer.join()
             self._timer = None
 
 
