@@ -103,6 +103,20 @@ def binop(op, a, b):
     return m.Binary(op, a, b, typ)
 
 
+def status_atom(node_id, status):
+    """`status(node)` for a spec; `None` means the node was not ticked (not active)."""
+    if status is None:
+        return m.Unary("not", m.NodeStatus("active", node_id), m.BOOL)
+    return m.NodeStatus(status, node_id)
+
+
+def conjunction(xs):
+    out = xs[0]
+    for x in xs[1:]:
+        out = binop("and", out, x)
+    return out
+
+
 def neg(a):
     t = _itype(a)
     return m.Unary("neg", a, m.IntType(-t.hi, -t.lo))

@@ -34,7 +34,8 @@ from __future__ import annotations
 import random
 
 import pytest
-from randmodels import OracleCase, _OracleGen, binop, lit, oracle_leaf, oracle_model
+from randmodels import (OracleCase, _OracleGen, binop, conjunction, lit, oracle_leaf, oracle_model,
+                        status_atom)
 
 from btm_verify.dsl import model as m
 from btm_verify.engines import Property
@@ -245,25 +246,12 @@ def test_statuses_of_every_kind_are_seen():
 BATCH = 5  # NuSMV time grows faster than the batch (BDDs): 5 trees a run keeps each run about a second
 
 
-def _atom(node_id, status):
-    if status is None:
-        return m.Unary("not", m.NodeStatus("active", node_id), m.BOOL)
-    return m.NodeStatus(status, node_id)
-
-
-def _conj(xs):
-    out = xs[0]
-    for x in xs[1:]:
-        out = binop("and", out, x)
-    return out
-
-
 def observation_spec(name, case, expected, upto) -> m.Spec:
     """Invariant: in the state with t == k (k < upto), every node has BT.CPP's status of tick k."""
     t = m.Var("t", m.IntType(0, case.ticks))
-    parts = [binop("implies", binop("==", t, lit(k)), _conj([_atom(i, s) for i, s in expected[k].items()]))
+    parts = [binop("implies", binop("==", t, lit(k)), conjunction([status_atom(i, s) for i, s in expected[k].items()]))
              for k in range(upto)]
-    return m.Spec(name, "invariant", _conj(parts))
+    return m.Spec(name, "invariant", conjunction(parts))
 
 
 def batch_model(batch) -> m.Model:

@@ -30,7 +30,8 @@ import sys
 import py_trees
 import pytest
 from py_trees.common import Status
-from randmodels import (ORACLE_KINDS, ORACLE_PYTREES_KINDS, STATUSES, OracleCase, binop, lit, oracle_case,
+from randmodels import (ORACLE_KINDS, ORACLE_PYTREES_KINDS, STATUSES, OracleCase, binop, conjunction,
+                        lit, status_atom, oracle_case,
                         oracle_leaf, oracle_model)
 
 from btm_verify.dsl import model as m
@@ -226,25 +227,12 @@ def _kind_word(k):
 # --------------------------------------------------------------------------- NuSMV
 
 
-def _atom(node_id, status):
-    if status is None:
-        return m.Unary("not", m.NodeStatus("active", node_id), m.BOOL)
-    return m.NodeStatus(status, node_id)
-
-
-def _conj(xs):
-    out = xs[0]
-    for x in xs[1:]:
-        out = binop("and", out, x)
-    return out
-
-
 def observation_spec(name, case: OracleCase, expected: list[dict]) -> m.Spec:
     """Invariant: in the state with t == k, every node of the tree has status expected[k]."""
     t = m.Var("t", m.IntType(0, case.ticks))
-    parts = [binop("implies", binop("==", t, lit(k)), _conj([_atom(i, s) for i, s in sts.items()]))
+    parts = [binop("implies", binop("==", t, lit(k)), conjunction([status_atom(i, s) for i, s in sts.items()]))
              for k, sts in enumerate(expected)]
-    return m.Spec(name, "invariant", _conj(parts))
+    return m.Spec(name, "invariant", conjunction(parts))
 
 
 def batch_model(batch: list[OracleCase], expected: list[list[dict]]) -> m.Model:
