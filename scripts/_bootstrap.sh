@@ -4,8 +4,9 @@
 #    when running as root, otherwise named.
 # 2. A virtual environment at <repo>/.venv with `pip install -e '.[test,bench]'`
 #    (skipped when the stamp file holds the current pyproject.toml's hash).
-# 3. A model checker: if none is found, `btm-verify engine install` builds NuSMV
-#    2.5.4 into ${XDG_CACHE_HOME:-$HOME/.cache}/btm-verify (once per machine).
+# 3. A BDD model checker: if neither nuXmv nor NuSMV is found (ABC alone checks only
+#    invariants and G F p), `btm-verify engine install` builds NuSMV 2.5.4 into
+#    ${XDG_CACHE_HOME:-$HOME/.cache}/btm-verify (once per machine).
 
 BTMV_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BTMV_VENV="$BTMV_ROOT/.venv"
@@ -50,9 +51,10 @@ btmv_venv() {
 }
 
 btmv_engine() {
-  if ! "$BTMV_VENV/bin/python" -c 'from btm_verify.engines import find_engine; find_engine()' \
-      >/dev/null 2>&1; then
-    btmv_log "no model checker found: building NuSMV (btm-verify engine install)"
+  local probe='from btm_verify.engines.discovery import candidates_for as c
+import sys; sys.exit(not any(x.engine for n in ("nuxmv", "nusmv") for x in c(n)))'
+  if ! "$BTMV_VENV/bin/python" -c "$probe" >/dev/null 2>&1; then
+    btmv_log "no BDD model checker (nuXmv or NuSMV) found: building NuSMV (btm-verify engine install)"
     "$BTMV_VENV/bin/btm-verify" engine install || return 1
   fi
 }
