@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from .errors import BtmError, EngineError, Location
+from .lemmas import check_with_lemmas, plan as lemma_plan
 from .pipeline import Lowered, MonitorOptions, build_monitors, load_model, lower_model
 from .simulation import SimResult, run_simulation
 
@@ -60,6 +61,8 @@ class SpecReport:
 
     result: object           # engines.results.PropertyResult
     trace: object = None     # traces.ticktrace.TickTrace, for a violated spec
+    assumes: tuple = ()      # the proved lemmas assumed while checking it (lemmas.py)
+    assumed: bool = False    # a lemma that was proved, so assumed by the specs after it
 
 
 @dataclass
@@ -113,9 +116,11 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
     `method`: auto | bdd | bmc | ic3; `bound`: the BMC bound (20 with bmc by default);
     `timeout`: seconds per spec. `on_progress(spec_done, specs_left)` is called as
     each verdict arrives. An engine fault does not raise: the results obtained
-    before it are kept and the fault is in `CheckResult.fault`.
+    before it are kept and the fault is in `CheckResult.fault`. The model's lemmas
+    are always checked first (even when `specs` names none of them) and the proved
+    ones are assumed by the specs after them (lemmas.py); reports come in that order.
     """
-    from .engines import Property, find_engine
+    from .engines import find_engine
 
     started = time.monotonic()
     if isinstance(model, Lowered):
@@ -127,59 +132,86 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
     if engine is None or isinstance(engine, (str, Path)):
         engine = find_engine(str(engine) if engine is not None else None)
     smv_props = {p.spec: p for p in lowered.ts.specs}  # the SMV property of each spec (names may differ)
-    properties = [Property(smv_props[s.name].name, smv_props[s.name].kind) for s in chosen]
-    spec_of = {smv_props[s.name].name: s for s in chosen}
     if bound is None and method == "bmc":
         bound = 20
     out = CheckResult(lowered, engine, build_seconds=time.monotonic() - started)
-    results = _run_engine(lowered, engine, properties, spec_of, out, method, bound, timeout,
-                          interactive, on_progress)
+    order = lemma_plan(lowered.model, chosen)
+    spec_of = {smv_props[s.name].name: s for s in order.order}
+    runner = _Runner(lowered, engine, smv_props, spec_of, out, dict(method=method, bound=bound, timeout=timeout,
+                     interactive=interactive), on_progress, [smv_props[s.name].name for s in order.order])
+    with tempfile.TemporaryDirectory(prefix="btm-verify-") as tmp:
+        runner.tmp = Path(tmp)
+        results = check_with_lemmas(order, runner.run, lambda: out.fault is not None)
     for res in results:
+        spec = spec_of[res.name]
         try:
-            out.reports.append(_report(lowered, spec_of[res.name], res))
+            out.reports.append(_report(lowered, spec, res, order.assumed.get(spec.name, ()),
+                                       spec.name in order.proved))
         except EngineError as exc:  # this spec's trace is broken: keep the other specs' results
             out.fault = out.fault or exc
     return out
 
 
-def _run_engine(lowered, engine, properties, spec_of, out, method, bound, timeout, interactive,
-                on_progress) -> list:
-    """Run the engine on the .smv in a temporary folder; keep partial results on a fault."""
-    done: list[str] = []
+class _Runner:
+    """Runs the engine on one phase of specs (lemmas.py) with some lemmas assumed:
+    the .smv plus their INVARs, or the AIGER problem with them as constraints."""
 
-    def progress(result):
-        done.append(result.name)
-        if on_progress is not None:
-            on_progress(spec_of[result.name].name, [spec_of[p.name].name for p in properties
-                                                    if p.name not in done])
+    def __init__(self, lowered, engine, smv_props, spec_of, out, options, on_progress, all_props):
+        self.lowered, self.engine, self.smv_props, self.spec_of = lowered, engine, smv_props, spec_of
+        self.out, self.options, self.on_progress = out, options, on_progress
+        self.left = list(all_props)  # SMV names not answered yet, in checking order
+        self.tmp: Path | None = None
+        self.problem = None  # the AIGER problem, built once (ABC and the portfolio)
 
-    with tempfile.TemporaryDirectory(prefix="btm-verify-") as tmp:
-        smv_path = Path(tmp) / f"{lowered.model.name}.smv"
-        smv_path.write_text(lowered.smv)
+    def progress(self, result):
+        if result.name in self.left:
+            self.left.remove(result.name)
+        if self.on_progress is not None:
+            self.on_progress(self.spec_of[result.name].name, [self.spec_of[n].name for n in self.left])
+
+    def run(self, specs, assumed: tuple) -> list:
+        from .engines import Property
+
+        props = [self.smv_props[s.name] for s in specs]
+        lemma_props = tuple(self.smv_props[n].name for n in assumed)
+        smv_path = self.tmp / (f"{self.lowered.model.name}.smv" if not assumed
+                               else f"{self.lowered.model.name}_assume{len(assumed)}.smv")
+        if not smv_path.exists():
+            from .smv.emit import assumptions
+
+            smv_path.write_text(self.lowered.smv + assumptions(self.lowered.ts, lemma_props))
         source = smv_path
-        if getattr(engine, "input_format", "smv") == "aiger":  # ABC and the portfolio
-            from .aiger import AigerProblem
-            source = AigerProblem(lowered.ts, smv_path)
+        if getattr(self.engine, "input_format", "smv") == "aiger":  # ABC and the portfolio
+            if self.problem is None:
+                from .aiger import AigerProblem
+                self.problem = AigerProblem(self.lowered.ts, smv_path)
+            self.problem.smv_path = smv_path
+            for p in props:
+                self.problem.assumptions[p.name] = lemma_props
+            source = self.problem
         try:
-            return engine.check(source, properties, method=method, bound=bound, timeout=timeout,
-                                interactive=interactive, on_progress=progress)
+            return self.engine.check(source, [Property(p.name, p.kind) for p in props],
+                                     on_progress=self.progress, **self.options)
         except EngineError as exc:
-            out.fault = exc
+            self.out.fault = exc
             return exc.partial
 
 
-def _report(lowered, spec, res) -> SpecReport:
-    """The engine result under the spec's own name and kind, with its confirmed trace."""
+def _report(lowered, spec, res, assumes: tuple = (), proved: bool = False) -> SpecReport:
+    """The engine result under the spec's own name and kind (`lemma` for a lemma), with
+    its confirmed trace and the lemmas it assumed."""
     from .traces.build import tick_trace
     from .traces.confirm import confirm
 
     how = f"{res.method}, as {res.kind.upper()}" if res.kind != spec.kind else res.method
-    res = replace(res, name=spec.name, kind=spec.kind, method=how)
+    res = replace(res, name=spec.name, kind="lemma" if spec.lemma else spec.kind, method=how)
     trace = None
     if res.verdict == "violated" and res.trace is not None:
-        trace = tick_trace(lowered.model, lowered.ts, res, without_monitors=lowered.without_monitors)
+        # a run of the model itself, lemmas or not: the interpreter needs no assumption
+        trace = tick_trace(lowered.model, lowered.ts, replace(res, kind=spec.kind),
+                           without_monitors=lowered.without_monitors)
         confirm(lowered.model, lowered.monitors, trace)  # raises InternalError on a mismatch
-    return SpecReport(res, trace)
+    return SpecReport(res, trace, tuple(assumes), spec.lemma and proved)
 
 
 def simulate(model, ticks: int = 20, seed: int = 0, without_monitors: Iterable[str] = (),

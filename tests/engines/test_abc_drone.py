@@ -1,7 +1,7 @@
 """The drone regression with `--engine abc`: the monitors matter, and ABC's traces are real.
 
 `btm-verify check models/drone_10x10*.bt --engine abc` in a subprocess: safety
-holds with both monitors (pdr proof); without the collision monitor the drone
+holds with both monitors (`auto` = k-induction: safety is 1-inductive); without the collision monitor the drone
 crashes (a confirmed finite trace ending on an obstacle); without the loop
 monitor the liveness specs fail with a confirmed lasso in which the drone flies
 back and forth (liveness to safety).
@@ -42,10 +42,10 @@ def obstacles(model: str) -> frozenset:
 
 
 @pytest.mark.parametrize("model", ["drone_10x10", "drone_10x10_dense"])
-def test_safety_proved_by_pdr_with_both_monitors(tmp_path, model):
+def test_safety_proved_by_k_induction_with_both_monitors(tmp_path, model):
     code, result = check(tmp_path, model, "safety")
     assert code == 0 and result["verdict"] == "holds" and result["trace"] is None
-    assert result["method"] == "pdr"
+    assert result["method"] == "kind" and "induction (ind)" in result["message"]
 
 
 def test_without_collision_monitor_abc_finds_the_crash(tmp_path):

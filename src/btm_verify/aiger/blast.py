@@ -193,6 +193,7 @@ class Blaster:
         for e in self.ts.invars:
             self.constraints.append(self.ev(e, self.main))
         self.ok = g.all_(self.constraints)
+        self._n_constraints, self._assumed = len(self.constraints), {}
         self.violated = g.latch("violated")
         g.set_next(self.violated, g.or_(self.violated, self.ok ^ 1))
         self.valid = g.and_(self.violated ^ 1, self.ok)  # every constraint held up to now
@@ -362,10 +363,29 @@ class Blaster:
         raise InternalError(f"AIGER lowering: unknown operator {op!r}")
 
     # --- properties ------------------------------------------------------------------------------------
-    def bad(self, expr) -> int:
-        """The output literal of invariant `expr`: a valid state where it is false."""
+    def bad(self, expr, valid: int | None = None) -> int:
+        """The output literal of invariant `expr`: a valid state where it is false
+        (`valid`: `self.valid` or one of `valid_under`)."""
         p = self.ev(expr, self.main)
-        return self.g.and_(self.valid, p ^ 1)
+        return self.g.and_(self.valid if valid is None else valid, p ^ 1)
+
+    def valid_under(self, assumed: tuple) -> int:
+        """`valid` with the invariants `assumed` (IR expressions of proved lemmas) as
+        more constraints, folded into a `violated` latch of their own: every
+        constraint and every assumed invariant held up to now. Memoised."""
+        if not assumed:
+            return self.valid
+        key = tuple(id(e) for e in assumed)
+        got = self._assumed.get(key)
+        if got is None:
+            g = self.g
+            ok = g.all_([self.ok] + [self.ev(e, self.main) for e in assumed])
+            extra = self.constraints[self._n_constraints:]  # built by the lemmas' own symbols
+            ok = g.all_([ok] + extra) if extra else ok
+            viol = g.latch(f"violated_assuming[{len(self._assumed)}]")
+            g.set_next(viol, g.or_(viol, ok ^ 1))
+            got = self._assumed[key] = (g.and_(viol ^ 1, ok), assumed)  # keep `assumed` alive for its ids
+        return got[0]
 
     def decode(self, name: str, frame: list[bool]):
         """The IR value of symbol `name` in a simulated frame."""

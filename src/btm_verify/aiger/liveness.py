@@ -57,8 +57,9 @@ class Loop:
         return states[:-1] + [dict(states[j])], j
 
 
-def liveness_output(bl, prop: Property):
-    """(bad literal, Loop) of the liveness-to-safety product for `G F p`."""
+def liveness_output(bl, prop: Property, valid: int | None = None):
+    """(bad literal, Loop) of the liveness-to-safety product for `G F p` (`valid`:
+    `bl.valid`, or `bl.valid_under(...)` with assumed lemmas)."""
     g = bl.g
     p = bl.ev(gf_argument(prop), bl.main)
     save = g.input(f"l2s_save_{prop.name}")
@@ -76,7 +77,7 @@ def liveness_output(bl, prop: Property):
             same.append(g.xor(shadow, b) ^ 1)
     notp = g.latch(f"l2s_notp_{prop.name}")
     g.set_next(notp, g.mux(saving, p ^ 1, g.and_(notp, p ^ 1)))
-    bad = g.all_([saved, notp, bl.valid] + same)
+    bad = g.all_([saved, notp, bl.valid if valid is None else valid] + same)
     return bad, Loop(saving)
 
 

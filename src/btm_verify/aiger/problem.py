@@ -3,7 +3,8 @@
 `AigerProblem(ts)` bit-blasts the transition system once (blast.py). For an
 invariant spec, `write(spec, path)` writes a binary AIGER file with the single
 output ``bad`` (cone of influence only); for `G F p` the liveness-to-safety
-product of liveness.py. `decode(spec, witness)` reads the witness ABC wrote,
+product of liveness.py. The lemmas `assumptions[spec]` names are constraints of
+that file (`Blaster.valid_under`). `decode(spec, witness)` reads the witness ABC wrote,
 simulates the AIG from reset with its inputs and returns an engine
 :class:`~btm_verify.engines.results.Trace` whose states hold every symbol of
 the IR provenance map, exactly like a NuSMV trace. This object is what
@@ -31,8 +32,11 @@ class AigerProblem:
         self.smv_path = smv_path  # the same model as .smv (the portfolio's BDD side reads it)
         self.blaster = Blaster(ts)
         self.specs = {p.name: p for p in ts.specs}
-        self._outputs: dict[str, tuple] = {}  # spec -> (bad literal, loop info or None)
+        self._outputs: dict[tuple, tuple] = {}  # (spec, assumed) -> (bad literal, loop info or None)
         self._maps: dict[str, object] = {}
+        #: spec -> the lemma properties it assumes (proved invariants, constraints of its .aig);
+        #: set before the spec is written (api.check's lemma phases)
+        self.assumptions: dict[str, tuple[str, ...]] = {}
         self.build_seconds = time.monotonic() - t0
 
     def supports(self, name: str) -> bool:
@@ -42,14 +46,17 @@ class AigerProblem:
         return p is not None and (p.kind == "invariant" or gf_argument(p) is not None)
 
     def _output(self, name: str):
-        if name not in self._outputs:
+        assumed = self.assumptions.get(name, ())
+        key = (name, assumed)
+        if key not in self._outputs:
             p = self.specs[name]
+            valid = self.blaster.valid_under(tuple(self.specs[a].expr for a in assumed))
             if p.kind != "invariant":
                 from .liveness import liveness_output
-                self._outputs[name] = liveness_output(self.blaster, p)
+                self._outputs[key] = liveness_output(self.blaster, p, valid)
             else:
-                self._outputs[name] = (self.blaster.bad(p.expr), None)
-        return self._outputs[name]
+                self._outputs[key] = (self.blaster.bad(p.expr, valid), None)
+        return self._outputs[key]
 
     def write(self, name: str, path) -> dict:
         """Write the .aig of spec `name`; return its size (inputs, latches, ands)."""

@@ -18,6 +18,7 @@ from rich.table import Table
 from .. import api, terminal
 from ..campaign.session import add_execution_arguments, check_campaign, wants_campaign
 from ..engines.base import timeout_arg, timeout_help
+from ..lemmas import plan as lemma_plan
 from ..outputs import Outputs
 from ..traces.render import render
 from ..traces.report_file import report_text
@@ -27,15 +28,16 @@ from ._shared import (Elapsed, add_force_argument, add_model_arguments, add_node
 
 def add_arguments(p):
     add_model_arguments(p)
-    p.add_argument("--spec", action="append", default=[], metavar="NAME", help="a spec to check (repeatable)")
+    p.add_argument("--spec", action="append", default=[], metavar="NAME",
+                   help="a spec to check (repeatable); the model's lemmas are always checked first")
     p.add_argument("--specs", action="append", default=[], metavar="FILE",
                    help="add the specs of a spec file, e.g. specs/drone.spec (repeatable)")
     add_nodes_arguments(p)  # for a BT.CPP XML file (docs/btcpp-import.md)
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv / abc / portfolio")
-    p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove"],
-                   default="auto", help="pdr, int, bmc3, dprove: ABC's (docs/engines-abc.md)")
-    p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc)")
+    p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove", "kind"],
+                   default="auto", help="pdr, int, bmc3, dprove, kind: ABC's (docs/engines-abc.md)")
+    p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc); k-induction depth with kind (default 3)")
     p.add_argument("--timeout", type=timeout_arg, metavar="S", help=timeout_help())
     p.add_argument("--interactive", action="store_true", help="one interactive engine session for all specs")
     p.add_argument("--emit-smv", metavar="PATH", help="also write the generated .smv here")
@@ -59,7 +61,7 @@ def run(args) -> int:
         xml_opts = {"nodes": args.nodes, "leaves": args.leaves} if args.nodes or args.leaves else {}
         model = api.load(args.file, spec_files=args.specs, **xml_opts) if args.specs or xml_opts else args.file
         lowered = api.lower(model, gf_as_ctl=args.method in ("auto", "bdd"), **model_kwargs(args))
-        first = api.select_specs(lowered.model, args.spec)[0].name
+        first = lemma_plan(lowered.model, api.select_specs(lowered.model, args.spec)).order[0].name
     given = [args.file, *args.specs, *args.nodes, args.leaves]  # the XML import's files too
     outputs = Outputs.for_model(lowered.model, inputs=given, force=args.force)
     smv_out = outputs.file(args.emit_smv, "--emit-smv") if args.emit_smv else None
@@ -150,19 +152,23 @@ class ProgressLines:
 
 
 def print_summary(console, engine, reports, build_seconds):
+    lemmas = any(rep.result.kind == "lemma" for rep in reports)  # the `assumes` column only then
     table = Table(title=None, show_edge=False, pad_edge=False)
-    for col in ("spec", "kind", "verdict", "method", "seconds", "trace"):
+    for col in ("spec", "kind", "verdict", "method", "seconds", "trace") + (("assumes",) if lemmas else ()):
         table.add_column(col)
     style = {"holds": "green", "violated": "bold red", "unknown": "yellow", "timeout": "yellow"}
     for rep in reports:
         res, trace = rep.result, rep.trace
         verdict = res.verdict if res.verdict != "unknown" or not res.bound else f"unknown (no cex ≤ {res.bound})"
+        if res.kind == "lemma":  # a proved lemma is assumed by the specs after it; any other is not
+            verdict = "proved" if rep.assumed else f"{verdict} (not assumed)"
         where = "—"
         if trace is not None:
             n = len(trace.ticks)
             where = f"{n} tick{'s' if n != 1 else ''}" + (", lasso" if trace.loop_start is not None else "")
             where += ", confirmed" if trace.confirmed else ""
+        extra = (", ".join(rep.assumes) or "—",) if lemmas else ()
         table.add_row(res.name, res.kind, f"[{style[res.verdict]}]{verdict}[/]", res.method,
-                      f"{res.seconds:.2f}", where)
+                      f"{res.seconds:.2f}", where, *extra)
     console.print(f"engine: {engine.name} {engine.version} ({engine.path}); model built in {build_seconds:.2f} s")
     console.print(table)

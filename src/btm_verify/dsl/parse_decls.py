@@ -149,6 +149,10 @@ class DeclRules:
         return SpecDecl(str(ch[0]), _op(ch[1]), ch[2], self._loc(ch[0]))
 
     @v_args(meta=True)
+    def lemma_decl(self, meta, ch):
+        return SpecDecl(str(ch[0]), "lemma", ch[-1], self._loc(ch[0]))
+
+    @v_args(meta=True)
     def import_decl(self, meta, ch):
         return ImportDecl(str(ch[0]), str(ch[1])[1:-1], self._loc(ch[1]), self._loc(meta))
 

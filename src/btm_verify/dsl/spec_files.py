@@ -1,7 +1,7 @@
 """Spec files (`specs/drone.spec`): named specs shared by several models.
 
-A spec file holds only `spec NAME = invariant|ltl|ctl …` declarations (and
-comments), in the same syntax as in a model. Its specs join a model's in two
+A spec file holds only `spec NAME = invariant|ltl|ctl …` and `lemma NAME = …`
+declarations (and comments), in the same syntax as in a model. Its specs join a model's in two
 ways, both before the model is checked, so that each spec is checked against
 the model it is applied to:
 
@@ -21,7 +21,7 @@ from pathlib import Path
 from ..errors import BtmError, Location
 from . import ast_nodes as P
 
-SUFFIX_HINT = "a spec file holds only `spec NAME = invariant|ltl|ctl …` declarations"
+SUFFIX_HINT = "a spec file holds only `spec NAME = invariant|ltl|ctl …` and `lemma NAME = …` declarations"
 
 
 def read_spec_file(path: Path, shown: str, loc: Location | None, hint: str) -> list[P.SpecDecl]:

@@ -14,8 +14,9 @@ module only runs ABC on such files and reads what it prints::
 at the timeout.
 
 Methods: ``pdr`` (IC3/PDR, the default), ``int`` (interpolation), ``bmc3``
-(bounded, `--bound` frames), ``dprove`` (ABC's combined prover). ``ic3`` means
-``pdr`` here, ``bmc`` means ``bmc3``.
+(bounded, `--bound` frames), ``dprove`` (ABC's combined prover), ``kind``
+(k-induction, `ind`, up to `--bound` frames, default 3; `pdr` when it is
+undecided). ``ic3`` means ``pdr`` here, ``bmc`` means ``bmc3``.
 """
 from __future__ import annotations
 
@@ -34,8 +35,11 @@ from .base import Engine, resolve_timeout, start_timeout
 from .output import memory_limiter
 from .results import Property, PropertyResult
 
-ABC_METHODS = ("pdr", "int", "bmc3", "dprove")
-#: what the generic method names mean for ABC
+ABC_METHODS = ("pdr", "int", "bmc3", "dprove", "kind")
+#: the ABC commands a method needs (its own name if not listed)
+NEEDS = {"kind": ("bmc3", "ind", "pdr")}
+KIND_DEPTH = 3  # `--method kind` without --bound: k-induction up to 3 frames
+#: what the generic method names mean for ABC (`auto`: see ABC.auto_method)
 ALIASES = {"auto": "pdr", "ic3": "pdr", "bmc": "bmc3"}
 _BANNER = re.compile(r"UC Berkeley, ABC (\S+)")
 _STATUS = re.compile(r"^Status = (-?\d+)\s+Frames = (-?\d+)\s+(.*)$", re.M)
@@ -79,7 +83,8 @@ class ABC(Engine):
         m = _BANNER.search(banner)
         if not m or not commands & set(ABC_METHODS):  # e.g. the usage text of a NuSMV-style probe
             return None
-        return cls(Path(path), m.group(1), frozenset(c for c in ABC_METHODS if c in commands), commands)
+        have = frozenset(c for c in ABC_METHODS if set(NEEDS.get(c, (c,))) <= commands)
+        return cls(Path(path), m.group(1), have, commands)
 
     @staticmethod
     def looks_like(banner: str) -> bool:
@@ -88,16 +93,20 @@ class ABC(Engine):
 
     # --- methods ------------------------------------------------------------------------------
     def resolve_method(self, method: str, kind: str) -> str:
+        if method == "auto":
+            return self.auto_method(kind)
         m = ALIASES.get(method, method)
         if m not in ABC_METHODS:
             raise BtmError(f"ABC has no method {method!r}",
-                           hint="use pdr, int, bmc3, dprove (or auto / ic3 / bmc), or --engine nusmv for BDDs")
+                           hint="use pdr, int, bmc3, dprove, kind (or auto / ic3 / bmc), or --engine nusmv for BDDs")
         if m not in self.capabilities:
             raise BtmError(f"ABC {self.version} at {self.path} has no `{m}` command")
         return m
 
     def auto_method(self, kind: str) -> str:
-        return "pdr"
+        """`kind` for invariants (k-induction settles inductive ones, such as the drone's
+        safety, in one SAT call per frame; else pdr), `pdr` for liveness (l2s)."""
+        return "kind" if kind == "invariant" and "kind" in self.capabilities else "pdr"
 
     def abc_command(self, method: str, bound: int | None) -> str:
         """ABC's commands for a method. `dc2` (AIG rewriting; inputs and latches stay as
@@ -110,6 +119,8 @@ class ABC(Engine):
         return method
 
     def effective_bound(self, method: str, bound: int | None) -> int | None:
+        if method == "kind":
+            return KIND_DEPTH if bound is None else max(int(bound), 1)
         return (20 if bound is None else int(bound)) if method == "bmc3" else None
 
     # --- running ------------------------------------------------------------------------------
@@ -145,11 +156,15 @@ class ABC(Engine):
         with tempfile.TemporaryDirectory(prefix="btmv-abc-") as tmp:
             aig, cex = Path(tmp) / "p.aig", Path(tmp) / "p.cex"
             size = problem.write(prop.name, aig)
-            script = f"read_aiger {aig}; {self.abc_command(method, bound)}; print_status; write_cex {cex}"
-            out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit,
-                                  nominal=timeout)
-            verdict, frames = parse_status(out, self.name)
-            trace, message = None, f"{method}: " + _summary(out)
+            if method == "kind":
+                out, verdict, frames, message = self._k_induction(aig, cex, prop, bound, timeout, t0, memory_limit)
+            else:
+                script = f"read_aiger {aig}; {self.abc_command(method, bound)}; print_status; write_cex {cex}"
+                out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit,
+                                      nominal=timeout)
+                verdict, frames = parse_status(out, self.name)
+                message = f"{method}: " + _summary(out)
+            trace = None
             if verdict == "violated":
                 if not cex.is_file():
                     raise EngineError(f"ABC reported a counterexample for {prop.name} but wrote none")
@@ -163,8 +178,30 @@ class ABC(Engine):
         kind = "ltl" if prop.kind == "ctl" else prop.kind
         return PropertyResult(name=prop.name, kind=kind, verdict=verdict, engine=self.name,
                               method=method, seconds=round(time.monotonic() - t0, 4),
-                              bound=bound if verdict == "unknown" else None, trace=trace,
+                              bound=bound if verdict == "unknown" and method != "kind" else None, trace=trace,
                               message=f"{message} ({size['ands']} ands, {size['latches']} latches)")
+
+    def _k_induction(self, aig, cex, prop, depth, timeout, t0, memory_limit):
+        """`kind`: the base case (`bmc3 -F k`: no counterexample of up to k frames) and
+        the inductive step (`ind -F k`: k frames without `bad` are never followed by
+        `bad`, tried for 1..k-1 frames) in one ABC run; `dc2; pdr` when they decide
+        nothing. (out, verdict, frames, message)."""
+        script = (f"read_aiger {aig}; bmc3 -F {depth}; print_status; write_cex {cex}; "
+                  f"ind -v -F {depth}; print_status")
+        out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit, nominal=timeout)
+        statuses = [int(m.group(1)) for m in _STATUS.finditer(out)]
+        verdict, frames = parse_status(out, self.name)  # the first status: the base case's
+        if verdict == "violated":
+            return out, verdict, frames, f"kind: base case failed ({_summary(out)})"
+        if len(statuses) >= 2 and statuses[1] == 1:
+            it = re.search(r"Completed (\d+) iterations", out)
+            k = f"{int(it.group(1)) - 1}-induction" if it else f"k-induction, k < {depth}"
+            k = "0-induction: no state allowed violates it" if k == "0-induction" else k
+            return out, "holds", None, f"kind: proved by {k} (ind)"
+        script = f"read_aiger {aig}; dc2; pdr; print_status; write_cex {cex}"
+        out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit, nominal=timeout)
+        verdict, frames = parse_status(out, self.name)
+        return out, verdict, frames, f"kind: {depth}-induction undecided, pdr: " + _summary(out)
 
     def run_script(self, script: str, timeout: float, what: str, memory_limit: int | None = None,
                    nominal: float | None = None) -> str:

@@ -198,3 +198,19 @@ def _init_str(init) -> str:
     if len(init) == 1:
         return const_str(init[0])
     return "{" + ", ".join(const_str(v) for v in init) + "}"
+
+
+def assumptions(ts: TransitionSystem, names) -> str:
+    """``INVAR`` lines that assume the invariant properties `names` (proved lemmas),
+    to append to the .smv of `ts` (its last module is `main`). Sound once each is
+    proved: the states it removes are unreachable, so the reachable states and the
+    paths through them stay the same."""
+    props = {p.name: p for p in ts.specs}
+    pr = Printer(ts.types())
+    lines = []
+    for n in names:
+        p = props[n]
+        if p.kind != "invariant":
+            raise InternalError(f"only an invariant can be assumed, not {p.kind} {n}")
+        lines.append(f"-- assumed: lemma {p.comment or n} (proved)\nINVAR {pr(p.expr, top=True)};")
+    return "".join(f"\n{ln}\n" for ln in lines)

@@ -5,7 +5,9 @@
      "spec_files": [PATH, ...],      # spec files the specs came from (imported or `check --specs`)
      "engine": {...}, "without_monitors": [...],
      "results": [{"spec", "kind", "verdict", "method", "seconds", "bound", "message",
-                  "trace": TickTrace.to_dict() | null}, ...]}
+                  "trace": TickTrace.to_dict() | null,
+                  "assumes": [LEMMA, ...],   # only if it was checked assuming proved lemmas
+                  "assumed": BOOL}, ...]}    # only on a lemma's row (kind "lemma"): proved and assumed
 
 `load_report` accepts that, or a single trace (`{"format": "btm-verify/tick-trace/1", ...}`),
 and checks its shape field by field: anything else is a one-line `BtmError`
@@ -58,10 +60,20 @@ def report_dict(result, file: str) -> dict:
                 "method": r.result.method, "seconds": r.result.seconds, "bound": r.result.bound,
                 "message": r.result.message,
                 "trace": r.trace.to_dict() if r.trace is not None else None,
+                **_lemma_keys(r),
             }
             for r in result.reports
         ],
     }
+
+
+def _lemma_keys(r) -> dict:
+    """`assumes`: the proved lemmas a spec was checked under (when any); `assumed`: on
+    a lemma's row, whether it was proved and so assumed by the specs after it."""
+    keys = {"assumes": list(r.assumes)} if getattr(r, "assumes", ()) else {}
+    if r.result.kind == "lemma":
+        keys["assumed"] = bool(getattr(r, "assumed", False))
+    return keys
 
 
 def report_text(result, file: str) -> str:

@@ -113,7 +113,8 @@ class Checker(Scopes, Narrowing, Sets, Expressions, Conditionals, Tables, Formul
         specs: dict = {}
         for s in parts["spec"]:
             if s.name in specs:
-                raise _err(f"spec '{s.name}' is already declared at {specs[s.name].loc}", s.loc,
+                word = "lemma" if s.kind == "lemma" else "spec"  # one namespace for both
+                raise _err(f"{word} '{s.name}' is already declared at {specs[s.name].loc}", s.loc,
                            "rename one of them")
             specs[s.name] = self._spec(s)
         views: dict = {}

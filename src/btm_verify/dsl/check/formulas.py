@@ -115,6 +115,12 @@ class Formulas:
         return m.MonitorDecl(d.name, None, atoms, str(path), d.loc)
 
     def _spec(self, s: P.SpecDecl) -> m.Spec:
+        if s.kind == "lemma":  # an invariant, proved first and then assumed
+            if self._has_temporal(s.formula):
+                raise _err("a lemma is an invariant: a condition without temporal operators", s.formula.loc,
+                           f"write `spec {s.name} = ltl …` for a temporal property")
+            expr = self._bool(s.formula, Ctx(f"lemma '{s.name}'", status=True, stages=True))
+            return m.Spec(s.name, "invariant", expr=expr, loc=s.loc, lemma=True)
         ctx = Ctx(f"spec '{s.name}'", status=True, stages=True)
         if s.kind == "invariant":
             if self._has_temporal(s.formula):

@@ -14,13 +14,16 @@ from .stmts import MonitorStmt, Stmt
 class Spec:
     """kind 'invariant' (`expr` is a bool Expr), 'ltl' or 'ctl' (`formula` is a
     Formula whose atoms are bool Exprs). Specs are evaluated on the state
-    before each tick (plus that tick's node statuses, see NodeStatus)."""
+    before each tick (plus that tick's node statuses, see NodeStatus).
+    `lemma`: an invariant declared with `lemma`: proved first, then assumed
+    by the specs after it (api.check, docs/language.md)."""
 
     name: str
     kind: str
     expr: Expr | None = None
     formula: Formula | None = None
     loc: Location | None = field(default=None, compare=False)
+    lemma: bool = False
 
 
 @dataclass

@@ -1,0 +1,63 @@
+"""Lemmas: invariants proved first, then assumed by the other specs (`lemma NAME = …`).
+
+Order (`check_with_lemmas`): every lemma of the model, in declaration order, each
+assuming the lemmas before it that were proved; then the specs asked for,
+assuming every proved lemma. A lemma that is violated, unknown or timed out is
+not assumed. `--spec X` still checks every lemma (X may need them).
+
+Why this is sound: a proved lemma holds in every reachable state (with every
+choice of that state's tick), so restricting the system to the states where it
+holds (an ``INVAR`` in the .smv, a constraint in the AIGER circuit) removes only
+unreachable states: the reachable states and the paths through them, hence
+every invariant, LTL and CTL verdict from the initial states, are unchanged. A
+counterexample found under assumed lemmas is a run of the model itself, which
+the interpreter confirms without them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+
+@dataclass
+class Plan:
+    """The lemmas to prove first and the other specs to check after them."""
+
+    lemmas: list
+    others: list
+    assumed: dict = field(default_factory=dict)  # spec name -> the lemma names it assumed
+    proved: list = field(default_factory=list)   # lemma names proved (so assumed after)
+
+    @property
+    def order(self) -> list:
+        return self.lemmas + self.others
+
+
+def plan(model, chosen) -> Plan:
+    """Every lemma of `model` (declaration order), then the `chosen` specs that are
+    not lemmas."""
+    lemmas = [s for s in model.specs.values() if getattr(s, "lemma", False)]
+    return Plan(lemmas, [s for s in chosen if not getattr(s, "lemma", False)])
+
+
+def check_with_lemmas(p: Plan, run: Callable[[list, tuple], list], failed: Callable[[], bool]) -> list:
+    """The results of all specs of `p`, checked in phases: one phase per lemma, then
+    one for the others. `run(specs, assumed_lemma_names)` checks specs with those
+    lemmas assumed and returns their results (engine `PropertyResult`s in the order
+    of `specs`; fewer after an engine fault, when `failed()` becomes true and no
+    further phase runs)."""
+    results: list = []
+    for lem in p.lemmas:
+        p.assumed[lem.name] = tuple(p.proved)
+        got = run([lem], tuple(p.proved))
+        results += got
+        if failed():
+            return results
+        if got and got[0].verdict == "holds":
+            p.proved.append(lem.name)
+    if p.others:
+        assume = tuple(p.proved)
+        for s in p.others:
+            p.assumed[s.name] = assume
+        results += run(p.others, assume)
+    return results
