@@ -45,7 +45,7 @@ def run_campaign(jobs, cache: Cache, progress, scheduler: str | None = None,
         if client is not None and not client.scheduler_info().get("workers"):
             progress.note(f"waiting for a worker to join {scheduler} …")
         ids = _engine_ids(jobs, client)
-        keys = {j.index: j.key(ids[j.engine], __version__) for j in jobs}
+        keys = {j.index: j.key(ids[j.engine, j.method], __version__) for j in jobs}
         pending = []
         for job in jobs:
             hit = cache.get(keys[job.index])
@@ -66,17 +66,18 @@ def run_campaign(jobs, cache: Cache, progress, scheduler: str | None = None,
 
 
 def _engine_ids(jobs, client) -> dict:
-    """Engine name + version per engine setting, as the workers (or this machine) see it."""
+    """Engine name + version per (engine, method) setting (the method can choose the
+    engine, as in `check --method pdr`), as the workers (or this machine) see it."""
     out = {}
-    for engine in dict.fromkeys(j.engine for j in jobs):
+    for engine, method in dict.fromkeys((j.engine, j.method) for j in jobs):
         if client is not None:
-            ident, problem, hint = client.submit(engine_identity, engine, pure=False).result()
+            ident, problem, hint = client.submit(engine_identity, engine, method, pure=False).result()
         else:
-            ident, problem, hint = engine_identity(engine)
+            ident, problem, hint = engine_identity(engine, method)
         if problem:
             where = "on the cluster's workers: " if client is not None else ""
             raise BtmError(where + problem, hint=hint)
-        out[engine] = ident
+        out[engine, method] = ident
     return out
 
 

@@ -9,13 +9,17 @@ removals, encodings, engines, methods and timeouts; every combination is one
     without_monitor = ["none", "each"]  # none: keep all; each: one run per monitor
                                         # removed; a list: remove those together
     encodings = ["dfa"]                 # dfa | subset
-    engines = ["nusmv"]                 # a name (nusmv, nuxmv) or a binary path
-    methods = ["auto"]                  # auto | bdd | bmc | ic3
+    engines = ["nusmv"]                 # what `check --engine` takes: nusmv, nuxmv, abc,
+                                        # portfolio, or a binary path
+    methods = ["auto"]                  # what `check --method` takes: auto | bdd | bmc | ic3
+                                        # | ABC's pdr, int, bmc3, dprove, kind
     timeout = 600                       # seconds per engine step of a job
     bound = 20                          # BMC bound (optional)
 
-    [spec.liveness]                     # per-spec overrides of engines/methods/
-    methods = ["bdd"]                   # timeout/bound: the best engine per spec
+    [spec.safety]                       # per-spec overrides of engines/methods/
+    engines = ["abc"]                   # timeout/bound: the best engine per spec
+    [spec.liveness]
+    engines = ["portfolio"]
     timeout = 1800
 
 Several products in one plan: each `[[matrix]]` table is one, with the
@@ -31,11 +35,13 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..engines.abc import ABC_METHODS
+from ..engines.results import METHODS as ENGINE_METHODS
 from ..errors import BtmError, Location
 from .jobs import Job, ModelFiles
 
 ENCODINGS = ("dfa", "subset")
-METHODS = ("auto", "bdd", "bmc", "ic3")
+METHODS = ENGINE_METHODS + ABC_METHODS  # what `check --method` takes
 TRANSLATORS = ("builtin", "ltl2ba", "spin")
 LIST_KEYS = ("models", "specs", "without_monitor", "encodings", "engines", "methods")
 OVERRIDE_KEYS = ("engines", "methods", "timeout", "bound")

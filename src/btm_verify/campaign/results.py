@@ -24,6 +24,7 @@ class JobResult:
     engine: str = ""           # 'nusmv 2.5.4'
     seconds: float = 0.0       # engine time of the check
     wall: float = 0.0          # the whole job on its worker (load, lower, engine, trace)
+    cpu: float = 0.0           # CPU seconds of the job: its thread + the engine processes it ran
     bound: int | None = None
     message: str = ""
     trace: dict | None = None  # the confirmed tick trace of a counterexample (Trace.to_dict)

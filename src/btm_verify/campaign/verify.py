@@ -1,10 +1,13 @@
 """The one place a campaign job calls the verification pipeline.
 
-`check_spec` is `btm-verify check FILE --spec NAME` as a function, through the
-public API (`btm_verify.api.check`: load, remove monitors, build the automata,
-lower, run the engine, and replay every counterexample through the
-interpreter). It returns plain, picklable data; errors are raised as
-BtmError / EngineError / InternalError, as the CLI would report them.
+`check_spec` is `btm-verify check FILE --spec NAME --engine E --method M` as a
+function, through the public API (`btm_verify.api.check`: load, remove
+monitors, build the automata, lower, run the engine, and replay every
+counterexample through the interpreter). The engine is chosen as `check`
+chooses it (`engines.abc.choose_engine`: `portfolio`, `abc`, ABC's own methods
+such as `pdr` or `kind`, else discovery). It returns plain, picklable data;
+errors are raised as BtmError / EngineError / InternalError, as the CLI would
+report them.
 """
 from __future__ import annotations
 
@@ -29,13 +32,17 @@ def check_spec(path: str, spec: str, without=(), encoding="dfa", engine=None, me
                bound=None, timeout=None, translator="builtin") -> Outcome:
     """Check one spec of the model at `path` (see the module docstring)."""
     from .. import api
+    from ..engines.abc import choose_engine
 
+    eng = choose_engine(engine, method, timeout=timeout)
     done = api.check(path, specs=[spec], without_monitors=list(without), encoding=encoding,
-                     translator=translator, engine=engine, method=method, bound=bound,
+                     translator=translator, engine=eng, method=method, bound=bound,
                      timeout=timeout)
-    if not done.reports:
+    # the model's lemmas are reported before the spec (lemmas.py): take the spec's own report
+    mine = [r for r in done.reports if r.result.name == spec]
+    if not mine:
         raise done.fault
-    res, trace = done.reports[0].result, done.reports[0].trace
+    res, trace = mine[0].result, mine[0].trace
     return Outcome(
         kind=res.kind, verdict=res.verdict, method=res.method,
         engine=f"{done.engine.name} {done.engine.version}", seconds=res.seconds, bound=res.bound,
@@ -44,9 +51,9 @@ def check_spec(path: str, spec: str, without=(), encoding="dfa", engine=None, me
         lasso=trace is not None and trace.loop_start is not None)
 
 
-def engine_identity(engine=None) -> str:
-    """'nusmv 2.5.4' for the engine `engine` names here (part of every cache key)."""
-    from ..engines import find_engine
+def engine_identity(engine=None, method="auto") -> str:
+    """'nusmv 2.5.4' for the engine `engine` and `method` choose here (part of every cache key)."""
+    from ..engines.abc import choose_engine
 
-    eng = find_engine(engine)
+    eng = choose_engine(engine, method)
     return f"{eng.name} {eng.version}"

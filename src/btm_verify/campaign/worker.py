@@ -9,6 +9,7 @@ campaign). The engine runs in its own process group (engines/batch.py);
 from __future__ import annotations
 
 import os
+import resource
 import tempfile
 import threading
 import time
@@ -37,16 +38,18 @@ def run_job(job, campaign: str, key: str) -> JobResult:
             return JobResult(verdict="error", message="campaign cancelled", **base)
         _ACTIVE[campaign] += 1
     _announce(campaign, {"index": job.index, "worker": where})
-    started = time.monotonic()
+    started, cpu0 = time.monotonic(), _cpu()
     try:
         with tempfile.TemporaryDirectory(prefix="btm-verify-campaign-") as tmp:
             path = job.files.write(Path(tmp))
             try:
-                return _checked(job, path, base, started)
+                res = _checked(job, path, base, started)
             except Exception as exc:  # every fault is a result, never a lost job
                 verdict, message = _fault(exc)
                 message = message.replace(str(path.parent) + os.sep, _shown_dir(job.model))
-                return JobResult(verdict=verdict, message=message, wall=time.monotonic() - started, **base)
+                res = JobResult(verdict=verdict, message=message, wall=time.monotonic() - started, **base)
+        res.cpu = round(_cpu() - cpu0, 3)
+        return res
     finally:
         with _LOCK:
             _ACTIVE[campaign] -= 1
@@ -64,6 +67,15 @@ def _checked(job, path: Path, base: dict, started: float) -> JobResult:
                      ticks=out.ticks, lasso=out.lasso, wall=time.monotonic() - started, **base)
 
 
+def _cpu() -> float:
+    """CPU seconds of this process and its finished children (the engines: a job's
+    engine processes end, and are waited for, before it returns). Exact per job on
+    single-threaded workers (the default); on a worker running several jobs at once
+    their CPU is mixed."""
+    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + ch.ru_utime + ch.ru_stime
+
+
 def _fault(exc: Exception) -> tuple[str, str]:
     if isinstance(exc, EngineError):
         return ("timeout" if exc.message.startswith("timeout") else "error"), exc.one_line()
@@ -79,12 +91,12 @@ def _shown_dir(model: str) -> str:
     return "" if parent == "." else parent + os.sep
 
 
-def engine_identity(engine) -> tuple[str, str | None, str | None]:
+def engine_identity(engine, method: str = "auto") -> tuple[str, str | None, str | None]:
     """('nusmv 2.5.4', None, None), or ('', message, hint) if this process has no such engine."""
     from .verify import engine_identity as identity
 
     try:
-        return identity(engine), None, None
+        return identity(engine, method), None, None
     except BtmError as exc:
         return "", exc.message, exc.hint
 
