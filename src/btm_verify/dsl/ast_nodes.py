@@ -134,6 +134,28 @@ class SetE(A):
     loc: Location
 
 
+class NumSetE(SetE):
+    """A set literal of integers, ranges and flat tuples of them, read by the
+    parser's fast path (parse_exprs.num_set) straight into `boxes`: one tuple
+    of `valueset.Span` columns per written element, all of one `arity` (None
+    for `{}`), every bound within the engines' integers and every range
+    non-empty. `items` (one AST node per written number) is built only when
+    something asks for it; the checker reads `boxes`."""
+
+    def __init__(self, boxes: list, arity, loc: Location, read_items):
+        self.boxes = boxes
+        self.arity = arity
+        self.loc = loc
+        self._read_items = read_items  # () -> the items as ASTs (the general reader)
+        self._items = None
+
+    @property
+    def items(self) -> list:
+        if self._items is None:
+            self._items = self._read_items()
+        return self._items
+
+
 TEMPORAL_UNARY = {"G", "F", "X"}
 TEMPORAL_BINARY = {"U", "R", "W"}
 

@@ -9,13 +9,33 @@ import re
 from lark import v_args
 
 from ..errors import BtmError
-from .ast_nodes import (Binop, BoolLit, Call, QualName, CaseE, InE, IteE, Name, NodeRef, Num, PathE, RangeE,
-                        SetE, TupleE, Unop)
+from .ast_nodes import (Binop, BoolLit, Call, QualName, CaseE, InE, IteE, Name, NodeRef, Num, NumSetE, PathE,
+                        RangeE, SetE, TupleE, Unop)
+from .limits import INT_MAX
+from .valueset import Span
 from .grammar import op_word as _op
 
 _NUMSET_TOKEN = re.compile(
     r"(?P<range>-?[0-9]+\.\.-?[0-9]+)|(?P<num>-?[0-9]+)|(?P<open>\()|(?P<close>\))|(?P<comma>,)"
     r"|(?P<ws>\s+)|(?P<bad>.)")
+
+_NUMSET_COLUMN = re.compile(r"-?[0-9]+(?:\.\.-?[0-9]+)?")  # a number or a range, as the fast reader sees them
+_NUMBER_CHARS = str.maketrans("123456789.-", "00000000000")
+
+
+class _Columns(dict):
+    """Column text → its `Span` (False: not a number or range the checker accepts)."""
+
+    def __missing__(self, t: str):
+        c = False
+        if _NUMSET_COLUMN.fullmatch(t):
+            lo, _, hi = t.partition("..")
+            lo = int(lo)
+            hi = int(hi) if hi else lo
+            if -INT_MAX <= lo <= hi <= INT_MAX:
+                c = Span(lo, hi)
+        self[t] = c
+        return c
 
 
 class ExprRules:
@@ -152,8 +172,19 @@ class ExprRules:
 
     def num_set(self, ch):
         """`{(0..1, 1), (0, 3), 7}`: integers, ranges and flat tuples of them, read
-        with one regular expression instead of the grammar (about 50x faster)."""
+        without the grammar. A well-formed set whose numbers the checker accepts
+        becomes a `NumSetE` holding its boxes (no node per number; `_num_set_boxes`);
+        anything else goes through the general reader, which builds one AST node
+        per number and reports syntax errors with their locations."""
         tok = ch[0]
+        fast = _num_set_boxes(str(tok))
+        if fast is None:
+            return self._num_set_items(tok)
+        boxes, arity = fast
+        return NumSetE(boxes, arity, self._loc(tok), lambda: self._num_set_items(tok).items)
+
+    def _num_set_items(self, tok) -> SetE:
+        """The general reader: one regular expression over the tokens of the set."""
         text = str(tok)
 
         line, line_start = tok.line, -tok.column  # offset in `text` where the current line starts, minus 1
@@ -201,3 +232,47 @@ class ExprRules:
     @v_args(meta=True)
     def range(self, meta, ch):
         return RangeE(ch[0], ch[1], self._loc(meta))
+
+
+def _num_set_boxes(text: str):
+    """(boxes, arity) of a set token `{…}` of only tuples or only single
+    columns that the general reader accepts and whose numbers the checker
+    accepts (within ±INT_MAX, ranges lo <= hi, every tuple of one arity): one
+    tuple of `Span` columns per element, as written; else None. Equal column
+    texts share one Span and equal tuple texts one box, so a dense set costs
+    a few string operations and a dictionary look-up per element."""
+    pieces = text[1:-1].split()
+    if "0 0" in " ".join(pieces).translate(_NUMBER_CHARS):
+        return None  # white space between two numbers (an error), or between a number and `..`
+    body = "".join(pieces)
+    if body.endswith(","):  # one trailing comma is allowed
+        body = body[:-1]
+        if not body:
+            return None
+    if not body:
+        return [], None
+    cols = _Columns()
+    col = cols.__getitem__
+
+    if body[0] != "(":
+        if "(" in body or ")" in body:
+            return None  # single values and tuples mixed (or a syntax error)
+        boxes = [(c,) for c in map(col, body.split(","))]
+        arities = {1}
+    else:
+        contents = body[1:-1].split("),(")
+        if body[-1] != ")" or body.count("(") != len(contents) or body.count(")") != len(contents):
+            return None
+        tuples: dict = {}
+        boxes = []
+        for inner in contents:
+            box = tuples.get(inner)
+            if box is None:
+                box = tuples[inner] = tuple(map(col, inner.split(",")))
+            boxes.append(box)
+        arities = {len(b) for b in tuples.values()}
+        if min(arities) < 2:
+            return None
+    if len(arities) > 1 or any(c is False for c in cols.values()):
+        return None
+    return boxes, arities.pop()

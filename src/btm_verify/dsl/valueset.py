@@ -50,14 +50,10 @@ class Span:
         return iter(range(self.lo, self.hi + 1))
 
 
-def _col_size(c) -> int:
-    return len(c)
-
-
 def box_size(box: tuple) -> int:
     n = 1
     for c in box:
-        n *= _col_size(c)
+        n *= (c.hi - c.lo + 1) if c.__class__ is Span else len(c)
     return n
 
 
@@ -141,7 +137,7 @@ class ValueSet(Set):
     (len, iteration, equality, hashing, membership), so clipping a set of
     50 000 written boxes to a variable's range costs one pass over the boxes."""
 
-    __slots__ = ("arity", "cover", "cover_points", "_norm", "_len", "_hash", "_hull")
+    __slots__ = ("arity", "cover", "cover_points", "_norm", "_len", "_hash", "_hull", "_bound")
 
     def __init__(self, arity, cover: tuple = (), cover_points: frozenset = frozenset()):
         self.arity = arity
@@ -151,6 +147,7 @@ class ValueSet(Set):
         self._len = None
         self._hash = None
         self._hull = None
+        self._bound = None
 
     # ----- building
 
@@ -212,9 +209,10 @@ class ValueSet(Set):
             for i in range(self.arity):
                 col = [b[i] for b in self.cover]
                 vals = [t[i] for t in self.cover_points]
-                if all(isinstance(c, Span) for c in col) and all(is_int(v) for v in vals):
+                kinds = set(map(type, col))  # one pass in C over 100 000s of boxes
+                if kinds <= {Span} and all(is_int(v) for v in vals):
                     cols.append(Span(min([c.lo for c in col] + vals), max([c.hi for c in col] + vals)))
-                elif not any(isinstance(c, Span) for c in col):
+                elif Span not in kinds:
                     cols.append(frozenset(vals).union(*col))
                 else:  # the checker rejects such sets before
                     raise InternalError("a set column mixes integers and other values")
@@ -236,7 +234,9 @@ class ValueSet(Set):
 
     def size_bound(self) -> int:
         """At least len(self), computed without normalising (overlaps count twice)."""
-        return len(self.cover_points) + sum(box_size(b) for b in self.cover)
+        if self._bound is None:
+            self._bound = len(self.cover_points) + sum(map(box_size, self.cover))
+        return self._bound
 
     # ----- queries
 

@@ -40,6 +40,9 @@ class Sets:
             return self._named_set(ast)
         if not isinstance(ast, P.SetE):
             raise _err("expected a set: {a, b, …}, a range lo..hi or a set constant", ast.loc)
+        if isinstance(ast, P.NumSetE):  # integers and ranges as boxes, already checked by the parser
+            kinds = ("int",) * ast.arity if ast.arity else None
+            return ValueSet.build(ast.arity, ast.boxes), ast.arity, kinds
         boxes, points, arity, kinds = [], [], None, None
         for item in ast.items:
             if isinstance(item, P.Name) and self.decls.get(item.name, ("",))[0] == "constant" and \
