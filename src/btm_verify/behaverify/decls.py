@@ -28,14 +28,65 @@ class Declarations:
             return "bool"
         if d.get("min_val") is not None:
             return f"{self.text(d['min_val'])}..{self.text(d['max_val'])}"
-        vals = []
-        for c in d["domain_codes"]:
-            vals.extend(self.value_or_fail(x) for x in self.expand(c))
+        vals = self.domain_values(v)
         if all(isinstance(x, str) for x in vals):
-            return self.enum_for(v["name"], vals)
+            return self.enum_for(v["name"], self.merged_members(vals))
         if all(isinstance(x, int) and not isinstance(x, bool) for x in vals):
             return "{" + ", ".join(str(x) for x in sorted(set(vals))) + "}"
         self.fail(v, f"the mixed domain of '{v['name']}'")
+
+    def domain_values(self, v) -> list:
+        vals = []
+        for c in v["domain"]["domain_codes"]:
+            vals.extend(self.value_or_fail(x) for x in self.expand(c))
+        return vals
+
+    def merged_members(self, members: list) -> list:
+        """All members of the enumerated domains that share a member with `members`, transitively.
+
+        BehaVerify has one global enumeration: a variable over {'a', 'b'} may be assigned one over
+        {'b', 'c'}. .bt enums are disjoint types, so overlapping domains become one enum (the union;
+        the values a variable never takes stay unreachable, as BehaVerify's domain check guarantees).
+        """
+        if getattr(self, "_member_groups", None) is None:
+            sets = []
+            for v in self.data["variables"]:
+                d = v.get("domain") or {}
+                if v.get("model_as") != "DEFINE" and d.get("domain_codes"):
+                    vals = self.domain_values(v)
+                    if vals and all(isinstance(x, str) for x in vals):
+                        sets.append(set(vals))
+            groups: list = []
+            for st in sets:
+                joined = [g for g in groups if g & st]
+                for g in joined:
+                    groups.remove(g)
+                    st |= g
+                groups.append(st)
+            order = {m: i for i, m in enumerate(self.data.get("enumerations") or [])}
+            self._member_groups = [sorted(g, key=lambda m: (order.get(m, len(order)), m)) for g in groups]
+        for g in self._member_groups:
+            if set(members) <= set(g):
+                return g
+        return list(dict.fromkeys(members))
+
+    def all_names(self) -> set:
+        """Every name the model declares (variables, nodes, sub-trees, members): an enum's name avoids them."""
+        if getattr(self, "_names", None) is None:
+            found = set()
+
+            def walk(o):
+                if isinstance(o, dict):
+                    if isinstance(o.get("name"), str):
+                        found.add(o["name"])
+                    for v in o.values():
+                        walk(v)
+                elif isinstance(o, list):
+                    for v in o:
+                        walk(v)
+            walk(self.data)
+            self._names = found | {m for m in self.data.get("enumerations") or [] if isinstance(m, str)}
+        return self._names
 
     def enum_for(self, var: str, members: list) -> str:
         from .translate import camel
@@ -43,7 +94,8 @@ class Declarations:
         key = frozenset(members)
         if key not in self.enums:
             name = camel(var)
-            while name in self.enums.values() or name in self.vars or name in self.consts:
+            taken = self.all_names()
+            while name in self.enums.values() or name in taken or name in self.consts:
                 name += "T"
             self.enums[key] = name
             self.enum_order.append((name, list(dict.fromkeys(members))))
@@ -94,6 +146,8 @@ class Declarations:
             if v["model_as"] == "DEFINE":
                 self.define(v, defs)
                 continue
+            if v["var_type"] == "local" and v["name"] not in self.locals_of:
+                continue  # a local variable no node declares: nothing reads or writes it
             into = env if v["var_type"] == "env" else bb
             self.var_decl(v, init_of.get(v["name"], v), into)
         return bb, env, defs

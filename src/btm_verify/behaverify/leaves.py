@@ -15,6 +15,10 @@ class Leaves:
         for a in self.data["action_nodes"]:
             self.action_decl(a)
 
+    def template_name(self, leaf: str) -> str:
+        """The .bt name of leaf `leaf`'s declaration (a template whose instance takes the leaf's name is renamed)."""
+        return self.name_of(self.template_alias.get(leaf, leaf))
+
     def params(self, leaf) -> str:
         if leaf["arguments"]:
             return "(" + ", ".join(self.name_of(a["argument_name"]) for a in leaf["arguments"]) + ")"
@@ -22,13 +26,13 @@ class Leaves:
 
     def check_decl(self, c, kind: str) -> None:
         self.node = c["name"]
-        self.emit(f"{kind} {self.name_of(c['name'])}{self.params(c)} = {self.text(c['condition'])}")
+        self.emit(f"{kind} {self.template_name(c['name'])}{self.params(c)} = {self.text(c['condition'])}")
         self.node = None
 
     def action_decl(self, a) -> None:
         self.node = a["name"]
         self.current_writes = []
-        self.emit(f"action {self.name_of(a['name'])}{self.params(a)} {{")
+        self.emit(f"action {self.template_name(a['name'])}{self.params(a)} {{")
         body = []
         for st in a["pre_update_statements"]:
             body += self.statement(st)
@@ -76,9 +80,8 @@ class Leaves:
     def write_statement(self, ws) -> list:
         body = []
         for vs in ws["update"]:
-            if not vs.get("instant"):
-                self.fail(vs, "a delayed (not `instant`) write_environment statement",
-                          "mark it instant, or move it to the environment update")
+            if not vs.get("instant"):  # written in place when that is exact (delayed.py checks it)
+                self.note_delayed(self.node, vs)
             body += self.var_statement(vs)
         return body
 

@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from ..errors import BtmError, Location
+from .port_hints import older_syntax
 
 DUMP = Path(__file__).with_name("dump.py")
 HINT = ("pip install 'btm-verify[behaverify]', or set BTM_VERIFY_BEHAVERIFY_PYTHON to a Python "
@@ -62,6 +63,11 @@ def parse_tree(path) -> dict:
         last = (r.stderr.strip().splitlines() or ["no output"])[-1]
         raise BtmError(f"BehaVerify's parser failed ({py}): {last}", hint=HINT) from None
     if "error" in data:
+        old = older_syntax(path.read_text(errors="replace"))
+        if old is not None:  # an older BehaVerify's file: point at what to change, not at the symptom
+            raise BtmError(f"older BehaVerify syntax, {old.what} (BehaVerify 1.0.0 rejects the model: "
+                           f"{data['error']})", Location(str(path), old.line, old.col),
+                           f"{old.fix}; docs/migrating-from-behaverify.md, Porting older models")
         at = data.get("_at")
         loc = Location(str(path), at[0], at[1]) if at else Location(str(path), 1, 1)
         raise BtmError(f"BehaVerify rejects the model: {data['error']}", loc,

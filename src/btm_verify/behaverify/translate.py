@@ -19,12 +19,13 @@ from pathlib import Path
 
 from ..dsl.grammar import reserved_words
 from .decls import Declarations
+from .delayed import Delayed
 from .exprs import Exprs
 from .leaves import Leaves
 from .tree import Trees
 
 
-class Translator(Declarations, Leaves, Trees, Exprs):
+class Translator(Declarations, Leaves, Trees, Delayed, Exprs):
     """One translation run; `lines()` gives the .bt text line by line."""
 
     def __init__(self, data: dict, file: str):
@@ -47,7 +48,9 @@ class Translator(Declarations, Leaves, Trees, Exprs):
         self.update_writes: list = []
         self.instance_count = Counter()
         self.templates: set = set()
+        self.template_alias: dict = {}  # template leaf -> its declaration's name
         self.file_name = Path(file).name
+        self.delayed_init()
 
     def lines(self) -> list:
         """The .bt model, line by line."""
@@ -62,6 +65,7 @@ class Translator(Declarations, Leaves, Trees, Exprs):
         self.leaf_uses()
         leaves = self.section(self.leaf_decls)
         tree = self.section(self.tree_decls)
+        self.check_delayed()
         prereq = self.section(self.prerequisite)
         update = self.section(self.update_block)
         specs = self.section(self.specs)
@@ -121,12 +125,15 @@ class Translator(Declarations, Leaves, Trees, Exprs):
     def _stage_k(self, name, ref, cs) -> str:
         k = self.int_value(cs["read_at"])
         writers = [n for v, n in self.writes if v == ref]
+        updates = sum(1 for v in self.update_writes if v == ref)  # BehaVerify: one stage per update write too
+        last = len(writers) + updates
         if k == 0:
             return name
-        if k == -1 or k == len(writers):
+        if k == -1 or k == last:
             return f"after({name})"
         if not 0 < k <= len(writers):
-            self.fail(cs, f"stage {k} of '{ref}' (the tree writes it {len(writers)} times)")
+            self.fail(cs, f"stage {k} of '{ref}' (the tree writes it {len(writers)} times, "
+                          f"the environment update {updates} times)")
         node = writers[k - 1]
         if k < len(writers) and writers[k] == node:
             self.fail(cs, f"stage {k} of '{ref}', a write in the middle of node '{node}'",

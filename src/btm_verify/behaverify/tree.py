@@ -15,12 +15,15 @@ class Trees:
     def leaf_uses(self) -> None:
         """Which leaves become templates: leaves with arguments, used twice, or renamed."""
         uses, real = Counter(), Counter()
+        plain = set()  # leaves with a use that keeps the leaf's own name (then the template is renamed)
 
         def walk(n):
             kind = n["_"]
             if kind == "leaf_node":
                 uses[n["leaf"]["_ref"]] += 1
                 real[n["leaf"]["_ref"]] += 1
+                if not n.get("name") or n["name"] == n["leaf"]["_ref"]:
+                    plain.add(n["leaf"]["_ref"])
                 if n.get("name") and n["name"] != n["leaf"]["_ref"]:
                     uses[n["leaf"]["_ref"]] += 1
             for c in n.get("children") or []:
@@ -34,6 +37,12 @@ class Trees:
         for st in self.data["sub_trees"]:
             walk(st["sub_root"])
         self.templates = {name for name, k in uses.items() if k > 1}
+        taken = self.all_names()
+        for name in sorted(self.templates & plain):
+            alias = f"{name}_leaf"
+            while alias in taken:
+                alias += "_"
+            self.template_alias[name] = alias
         for a in self.data["action_nodes"]:
             if a["local_variables"] and real[a["name"]] > 1:
                 self.fail(a, f"local variables of action '{a['name']}', which the tree uses more than once "
@@ -89,7 +98,7 @@ class Trees:
         if not n.get("name"):
             node = leaf if self.instance_count[leaf] == 1 else f"{leaf}_{self.instance_count[leaf]}"
         args = [self.text(a) for a in n["arguments"]] or ["0"]
-        return f"{self.name_of(node)} = {self.name_of(leaf)}({', '.join(args)})"
+        return f"{self.name_of(node)} = {self.template_name(leaf)}({', '.join(args)})"
 
     def tree_writes(self, leaf, node) -> None:
         for var in self.action_writes.get(leaf, []):

@@ -22,7 +22,7 @@ class Expressions:
     def _expr_for(self, ast, ctx, t) -> m.Expr:
         """Like _expr, with a better message for an unknown member of an expected enum."""
         if isinstance(ast, P.Name) and isinstance(t, m.EnumType) and ast.name not in self.decls \
-                and ast.name not in self.member_of:
+                and ast.name not in self.member_of and not (self._params and ast.name in self._params):
             close = difflib.get_close_matches(ast.name, t.members, n=2, cutoff=0.5)
             raise _err(f"'{ast.name}' is not a member of {t.name}", ast.loc,
                        ("did you mean " + " or ".join(f"'{c}'" for c in close) + "?") if close
