@@ -544,8 +544,25 @@ def render_model(grid: Grid, name: str | None = None, policy: np.ndarray | None 
         w("# the same property in CTL (A G F p = AG AF p for a condition p); NuSMV checks it about 10x faster")
         w("spec liveness_ctl = ctl AG AF (success(at_goal) or (goal_x, goal_y) in OBSTACLES)")
     w("")
+    for line in LEMMAS:
+        w(line)
+    w("")
     w(f"view grid {{ width = {n} height = {n} x = x y = y goal_x = goal_x goal_y = goal_y obstacles = OBSTACLES }}")
     return "\n".join(out) + "\n"
+
+
+#: The facts a proof of safety needs, as lemmas (docs/language.md "Lemmas"): proved
+#: first (by k-induction on ABC, `--method kind`/auto: 1-inductive), then assumed by
+#: every spec. The goal needs no lemma of its own: the selector replaces a goal that
+#: is an obstacle (or reached) before `choose` reads it, and the policy stays put
+#: for an obstacle goal, so every move the policy makes ends on a free cell.
+LEMMAS = (
+    "# Lemma: the drone is on a free cell (every cell not in OBSTACLES is reachable from",
+    "# the start). 1-inductive: from a free cell the policy steps to a free cell (a",
+    "# shortest path over the free cells, or stay), and a 2-cell flight happens only when",
+    "# the collision monitor found its landing cell free.",
+    "lemma drone_free = not ((x, y) in OBSTACLES)",
+)
 
 
 # --------------------------------------------------------------------------- hand-written .smv (baseline)

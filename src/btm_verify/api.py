@@ -141,7 +141,8 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
                      interactive=interactive), on_progress, [smv_props[s.name].name for s in order.order])
     with tempfile.TemporaryDirectory(prefix="btm-verify-") as tmp:
         runner.tmp = Path(tmp)
-        results = check_with_lemmas(order, runner.run, lambda: out.fault is not None)
+        results = check_with_lemmas(order, runner.run, lambda: out.fault is not None,
+                                    bdd=_bdd_invariants(engine, method))
     for res in results:
         spec = spec_of[res.name]
         try:
@@ -150,6 +151,17 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
         except EngineError as exc:  # this spec's trace is broken: keep the other specs' results
             out.fault = out.fault or exc
     return out
+
+
+def _bdd_invariants(engine, method: str) -> bool:
+    """Whether `engine` checks invariants with BDDs under `method` (lemmas.py then
+    checks lemmas and invariants in one run)."""
+    if getattr(engine, "input_format", "smv") != "smv":
+        return False
+    try:
+        return engine.resolve_method(method, "invariant") == "bdd"
+    except BtmError:
+        return False
 
 
 class _Runner:

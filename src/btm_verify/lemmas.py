@@ -40,12 +40,21 @@ def plan(model, chosen) -> Plan:
     return Plan(lemmas, [s for s in chosen if not getattr(s, "lemma", False)])
 
 
-def check_with_lemmas(p: Plan, run: Callable[[list, tuple], list], failed: Callable[[], bool]) -> list:
+def check_with_lemmas(p: Plan, run: Callable[[list, tuple], list], failed: Callable[[], bool],
+                      bdd: bool = False) -> list:
     """The results of all specs of `p`, checked in phases: one phase per lemma, then
     one for the others. `run(specs, assumed_lemma_names)` checks specs with those
     lemmas assumed and returns their results (engine `PropertyResult`s in the order
     of `specs`; fewer after an engine fault, when `failed()` becomes true and no
-    further phase runs)."""
+    further phase runs).
+
+    `bdd`: invariants are checked by BDD reachability, which computes the same
+    reachable states with or without an assumed lemma. Then the lemmas and the
+    invariant specs are checked together in one run (one reachability, no
+    assumption), and only the LTL/CTL specs after them assume the proved lemmas
+    (their fixpoints range over all states the INVARs allow)."""
+    if bdd and p.lemmas:
+        return _bdd_phases(p, run, failed)
     results: list = []
     for lem in p.lemmas:
         p.assumed[lem.name] = tuple(p.proved)
@@ -60,4 +69,19 @@ def check_with_lemmas(p: Plan, run: Callable[[list, tuple], list], failed: Calla
         for s in p.others:
             p.assumed[s.name] = assume
         results += run(p.others, assume)
+    return results
+
+
+def _bdd_phases(p: Plan, run, failed) -> list:
+    first = p.lemmas + [s for s in p.others if s.kind == "invariant"]
+    for s in first:
+        p.assumed[s.name] = ()
+    results = run(first, ())
+    p.proved += [r_spec.name for r_spec, r in zip(first, results)
+                 if r_spec.lemma and r.verdict == "holds"]
+    temporal = [s for s in p.others if s.kind != "invariant"]
+    if temporal and not failed():
+        for s in temporal:
+            p.assumed[s.name] = tuple(p.proved)
+        results += run(temporal, tuple(p.proved))
     return results

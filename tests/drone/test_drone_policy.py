@@ -198,7 +198,8 @@ def test_generated_models_load(tmp_path):
         path = gen.write_model(g, tmp_path)
         model = load(path)
         assert model.name == g.name
-        assert set(model.specs) == {"safety", "liveness", "liveness_ctl"}
+        assert set(model.specs) == {"safety", "liveness", "liveness_ctl", "drone_free"}
+        assert [s.name for s in model.specs.values() if s.lemma] == ["drone_free"]
         assert set(model.monitors) == {"collision", "loop"}
         assert model.views["grid"]["obstacles"] == g.obstacles
 

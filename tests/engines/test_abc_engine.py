@@ -58,7 +58,7 @@ def crashing_drone():
 def test_every_abc_method_finds_the_confirmed_crash(crashing_drone, method):
     from btm_verify import api
     result = api.check(crashing_drone, ["safety"], engine=find_abc(), method=method, timeout=120)
-    (rep,) = result.reports
+    rep = next(r for r in result.reports if r.result.name == "safety")  # after the lemma drone_free
     assert result.fault is None and rep.result.verdict == "violated" and rep.result.method == method
     assert rep.trace is not None and rep.trace.confirmed
 
@@ -67,5 +67,5 @@ def test_bmc3_within_too_small_a_bound_is_unknown():
     from btm_verify import api
     result = api.check(str(ROOT / "models" / "drone_10x10.bt"), ["safety"], engine=find_abc(),
                        method="bmc3", bound=3, timeout=120)
-    (rep,) = result.reports
+    rep = next(r for r in result.reports if r.result.name == "safety")  # after the lemma drone_free
     assert rep.result.verdict == "unknown" and rep.result.bound == 3 and result.exit_code == 2

@@ -12,7 +12,8 @@ One test suite per model (its name), one test case per (model, spec):
   with the engine's message.
 
 Case names are the spec names, class names the model's name, times the
-engine's seconds. The suite carries the model file and engine as properties.
+engine's seconds. A lemma's case and a case checked under lemmas say so in
+their system-out (``lemma: proved, assumed …``, ``assumes lemmas: a, b``). The suite carries the model file and engine as properties.
 """
 from __future__ import annotations
 
@@ -86,6 +87,9 @@ def junit_suite(check_json: dict, model=None, not_checked=(), fault: str | None 
             if r.get("message"):
                 result.text = xml_text(str(r["message"]))
             case.result = [result]
+        lemma_note = _lemma_note(r)
+        if lemma_note:
+            case.system_out = lemma_note
         suite.add_testcase(case)
     for name in not_checked:
         case = TestCase(name, classname=check_json.get("model", "model"), time=0.0)
@@ -93,6 +97,18 @@ def junit_suite(check_json: dict, model=None, not_checked=(), fault: str | None 
         suite.add_testcase(case)
     suite.update_statistics()
     return suite
+
+
+def _lemma_note(r: dict) -> str:
+    """The case's lemma facts (lemmas.py): a lemma proved and assumed or not; the
+    lemmas a spec assumed."""
+    words = []
+    if r.get("kind") == "lemma":
+        words.append("lemma: proved, assumed by the specs after it" if r.get("assumed")
+                     else f"lemma: {r['verdict']}, not assumed")
+    if r.get("assumes"):
+        words.append("assumes lemmas: " + ", ".join(r["assumes"]))
+    return "\n".join(words)
 
 
 _NOT_XML = re.compile("[^\u0009\u000a\u000d\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
