@@ -17,12 +17,13 @@ ROOT = Path(__file__).parents[2]
 NAV2 = Path(__file__).parents[1] / "fixtures" / "nav2_bts"
 SPECS = str(ROOT / "specs" / "nav2.spec")
 LEAVES = str(ROOT / "specs" / "nav2_leaves.bt")
-# The four trees with a RecoveryNode (and RoundRobin) take minutes per spec in
-# NuSMV with today's BT.CPP lowering (docs/btcpp-import.md, verdict table), far
-# over this file's budget: their import, spec loading and export round trip are
-# tested in test_btcpp_import.py / test_btcpp_export.py, and RecoveryNode +
-# RoundRobin verdicts on the small tree below.
-TREES = sorted(p for p in NAV2.glob("*.xml") if "<RecoveryNode" not in p.read_text())
+# All 10 trees, the four with RecoveryNode and RoundRobin too: with the VARs
+# declared by subtree (ir/lower/order.py) each tree takes seconds; in the three
+# groups the three biggest got no verdict in 600 s. LIMIT is far over the
+# seconds they take and far under what the old order took, so a regression
+# of the order shows as a "timeout" verdict here.
+TREES = sorted(NAV2.glob("*.xml"))
+LIMIT = 120
 SMALL = Path(__file__).parents[1] / "fixtures" / "btcpp" / "recovery_round_robin.xml"
 
 
@@ -32,7 +33,7 @@ def nusmv():
 
 
 def _verdicts(model, engine) -> tuple[dict, dict]:
-    res = api.check(model, engine=engine)
+    res = api.check(model, engine=engine, timeout=LIMIT)
     assert res.fault is None, res.fault
     return ({r.result.name: r.result.verdict for r in res.reports},
             {r.result.name: r.trace for r in res.reports if r.trace is not None})
@@ -56,8 +57,8 @@ def test_spec_library_and_round_trip_verdicts(xml, tmp_path, nusmv):
         assert all(names[r].file == str(xml) for r in ran)  # ... and each is located in the XML
 
 
-def test_nav2_trees_checked_here(nusmv):
-    assert len(TREES) == 6
+def test_nav2_trees_checked_here():
+    assert len(TREES) == 10 and sum("<RecoveryNode" in p.read_text() for p in TREES) == 4
 
 
 def test_recovery_and_round_robin_verdicts(nusmv):

@@ -523,6 +523,7 @@ class TransitionSystem:
     provenance: dict = field(default_factory=dict)  # symbol -> Provenance
     symbol_names: dict = field(default_factory=dict)  # model enum symbol -> SMV symbol
     notes: list = field(default_factory=list)  # human-readable lowering decisions
+    var_blocks: list = field(default_factory=list)  # [(comment, [VAR names])]: declaration order (empty: by group)
 
     @property
     def properties(self) -> list:

@@ -178,9 +178,7 @@ def render(ts: TransitionSystem) -> str:
         title=f"model {ts.name}",
         modules=modules,
         constants=ts.constants,
-        state_vars=[{"name": v.name, "type": type_str(v.type), "comment": v.comment} for v in ts.state_vars],
-        choices=[{"name": v.name, "type": type_str(v.type), "comment": v.comment} for v in ts.choices],
-        aux_vars=[{"name": v.name, "type": type_str(v.type), "comment": v.comment} for v in ts.aux_vars],
+        var_blocks=_var_blocks(ts, ()),
         instances=[
             {"name": i.name, "call": i.module + (f"({', '.join(pr(a) for a in i.args)})" if i.args else ""),
              "comment": i.comment}
@@ -192,6 +190,22 @@ def render(ts: TransitionSystem) -> str:
         inits=inits,
         specs=specs,
     )
+
+
+_GROUPS = ("state: what persists from one tick to the next", "choices used by this tick (free in every state)",
+           "shared sub-expressions, pinned by INVAR below")
+
+
+def _var_blocks(ts: TransitionSystem, removed) -> list[dict]:
+    """The VAR blocks in declaration order (NuSMV's BDD order): the state
+    variables, choices and pinned sub-expressions of no block in
+    `ts.var_blocks`, as three groups, then ts.var_blocks (ir/lower/order.py)."""
+    groups = (ts.state_vars, [c for c in ts.choices if c.name not in removed], ts.aux_vars)
+    decl = {v.name: {"name": v.name, "type": type_str(v.type), "comment": v.comment} for g in groups for v in g}
+    placed = {n for _, names in ts.var_blocks for n in names}
+    out = [{"comment": h, "vars": [decl[v.name] for v in g if v.name not in placed]} for h, g in zip(_GROUPS, groups)]
+    out += [{"comment": c, "vars": [decl[n] for n in names if n in decl]} for c, names in ts.var_blocks]
+    return [b for b in out if b["vars"]]
 
 
 def _init_str(init) -> str:

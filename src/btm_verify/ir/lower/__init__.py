@@ -37,6 +37,7 @@ from .expressions import Expressions
 from .monitors import Monitors
 from .nodes import Nodes
 from .options import LowerOptions
+from .order import has_btcpp, subtree_blocks
 from .specs import Specs
 from .stages import Stages
 from .statements import Statements
@@ -74,6 +75,8 @@ class _Lowerer(Stages, Symbols, Expressions, Nodes, BtCpp, Statements, Monitors,
         self._latch(env)
         self.specs(env)
         self.materialize()
+        if self.opts.subtree_order and has_btcpp(model.root):
+            self.ts.var_blocks = subtree_blocks(self.ts, model.root, getattr(self, "_bt_owner", {}))
         self.ts.defines = topo(self.ts.defines)
         return self.ts
 

@@ -37,10 +37,11 @@ class BtCpp:
 
     _bt_frozen: dict = {}  # node id -> "left running untouched" condition (replaced per lowering)
     _bt_aliases: dict = {}
+    _bt_owner: dict = {}  # status alias -> the child it names (ir/lower/order.py groups it there)
 
     def _btcpp(self, n: M.BtNode, A, env, alive, below):
         if "_bt_aliases" not in self.__dict__:
-            self._bt_frozen, self._bt_aliases = {}, {}
+            self._bt_frozen, self._bt_aliases, self._bt_owner = {}, {}, {}
         table = paths(n, self.poss)
         dom = B.domain(n) if B.default(n) is not None else None
         mem = None
@@ -124,6 +125,7 @@ class BtCpp:
         names = self._bt_aliases.pop(n.id, ())
         sts = {name: self.ts.nodes[c.id][0] for name, c in zip(names, n.children)}
         for name, c in zip(names, n.children):
+            self._bt_owner[name] = c.id
             typ, comment = self.types[sts[name]], f"status of {c.id} (for {n.id})"
             if self._bt_reaches(sts[name], name, sts):
                 self.ts.aux_vars.append(AuxVar(name, typ, self._st(c), comment))  # name is fresh already

@@ -12,4 +12,5 @@ class LowerOptions:
     pin_unused_choices: bool = True  # INVAR: a choice whose statement does not run takes its first value
     materialize_size: int | None = 40  # a define this big read twice or more: VAR + INVAR (None: never)
     permute_sets: bool = True  # try several coordinate orders for tuple sets
+    subtree_order: bool = True  # trees with BT.CPP nodes: VARs declared by subtree (order.py; the BDD order)
     gf_as_ctl: bool = True  # LTL `G F p` (p without temporal operators) is checked as CTL `AG AF p`
