@@ -17,6 +17,7 @@ import jinja2
 
 from ..errors import InternalError
 from ..ir.names import KEYWORDS
+from .fold import choice_set, fold_choices
 from ..ir.ts import (
     BoolT, Case, Const, EnumT, Expr, IntT, Ite, Member, Op, Ref, Temporal, TransitionSystem, infer,
 )
@@ -162,14 +163,20 @@ def render(ts: TransitionSystem) -> str:
     for group in (ts.state_vars, ts.choices, ts.aux_vars, ts.defines):
         for d in group:
             _check_name(d.name)
+    folded = fold_choices(ts)  # choices that only pick a next value: a set in next(), not state
+    by_var, ctypes = folded.by_var(), {c.name: c.type for c in ts.choices}
     assigns = []
     for v in ts.state_vars:
         if v.init is not None:
             assigns.append(f"init({v.name}) := {_init_str(v.init)};")
-        if v.next is not None:
+        if v.name in by_var:
+            f = by_var[v.name]
+            assigns.append(f"next({v.name}) := ({pr(f.cond)} ? {choice_set(ctypes[f.choice], type_str)} : "
+                           f"{pr(f.prev)}); -- the choice {f.choice}")
+        elif v.next is not None:
             assigns.append(f"next({v.name}) := {pr(v.next, top=True)};")
     invars = [f"{a.name} = {pr(a.expr)}" for a in ts.aux_vars]
-    invars += [pr(e) for e in ts.invars]
+    invars += [pr(e) for i, e in enumerate(ts.invars) if i not in folded.invars]
     inits = [pr(e) for e in ts.inits]
     kw = {"invariant": "INVARSPEC", "ltl": "LTLSPEC", "ctl": "SPEC"}
     specs = [{"keyword": kw[p.kind], "name": p.name, "expr": pr(p.expr, top=True), "comment": p.comment}
@@ -178,13 +185,14 @@ def render(ts: TransitionSystem) -> str:
         title=f"model {ts.name}",
         modules=modules,
         constants=ts.constants,
-        var_blocks=_var_blocks(ts, ()),
+        var_blocks=_var_blocks(ts, folded.removed),
         instances=[
             {"name": i.name, "call": i.module + (f"({', '.join(pr(a) for a in i.args)})" if i.args else ""),
              "comment": i.comment}
             for i in ts.instances
         ],
-        defines=[{"name": d.name, "expr": pr(d.expr, top=True), "comment": d.comment} for d in ts.defines],
+        defines=[{"name": d.name, "expr": pr(d.expr, top=True), "comment": d.comment} for d in ts.defines
+                 if d.name not in folded.removed],
         assigns=assigns,
         invars=invars,
         inits=inits,

@@ -15,6 +15,8 @@ from __future__ import annotations
 from ..dsl.model import MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
 from ..errors import EngineError
 from ..ltl.formula import atoms
+from ..ir.ts import domain
+from ..smv.fold import Folded, fold_choices
 from .ticktrace import MonitorUse, NodeRun, Tick, TickTrace, Write
 
 
@@ -139,12 +141,36 @@ def _fill_derived(model, ts, raw_states, states) -> list[str]:
     return derived
 
 
+def _fill_folded(ts, folded, raw_states, states) -> None:
+    """A choice the .smv wrote as a set in next(v) (smv/fold.py): its value in tick i, and its
+    stages', is v in state i+1 (when its statement ran); in a last tick without a next state,
+    where nothing can read it, its first value."""
+    ctypes = {c.name: c.type for c in ts.choices}
+    for f in folded.folds:
+        pv, pc = ts.provenance[f.var], ts.provenance[f.choice]
+        for i, st in enumerate(states):
+            nxt = raw_states[i + 1] if i + 1 < len(raw_states) else None
+            if nxt is not None and f.var in nxt:
+                value = pv.decode(nxt[f.var])
+            else:
+                value = pc.decode(domain(ctypes[f.choice])[0])
+            if st.ran.get(pc.stmt, True):
+                st.choices[pc.detail] = value
+            for d in f.defines:
+                pd = ts.provenance.get(d)
+                if pd is not None and pd.kind == "stage" and pd.stage is not None:
+                    st.stages.setdefault(pd.var, []).append((pd.stage, pd.stmt, pd.node, value))
+
+
 def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
     """The tick trace of a counterexample (`result`: an engine PropertyResult).
 
     The engine prints every symbol of the model in a trace's first state; a trace
     whose first state lacks one was cut or garbled: :class:`EngineError`."""
-    missing = [sym for sym in ts.provenance if sym not in result.trace.states[0]]
+    folded = fold_choices(ts)  # absent from a NuSMV trace; an AIGER (ABC) trace has them all
+    if result.trace.states and any(f.choice in result.trace.states[0] for f in folded.folds):
+        folded = Folded()
+    missing = [sym for sym in ts.provenance if sym not in result.trace.states[0] and sym not in folded.removed]
     if missing:
         raise EngineError(f"{result.engine}'s counterexample for {result.name} is incomplete: its "
                           f"first state lacks {len(missing)} of the model's {len(ts.provenance)} "
@@ -156,6 +182,7 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
                           "(a BDD check of an LTL spec always gives a lasso): the engine's output "
                           "was cut or garbled")
     states = [_State(raw, ts.provenance) for raw in result.trace.states]
+    _fill_folded(ts, folded, result.trace.states, states)
     derived = _fill_derived(model, ts, result.trace.states, states)
     loop = result.trace.loop_start
     spec = model.specs[result.name]
