@@ -2,7 +2,7 @@
 """Campaign benchmark: one plan run serially, then on the embedded Dask LocalCluster.
 
     python scripts/bench_campaign.py                          # specs/drones_small.toml
-    nice -n -15 python scripts/bench_campaign.py specs/drones_medium.toml --workers 2
+    python scripts/bench_campaign.py specs/drones_medium.toml --workers 2 --nice -15
     python scripts/bench_campaign.py PLAN --only cluster --src /tmp/frozen/src
 
 Both runs are `btm-verify matrix PLAN --no-cache --json …` (the second without
@@ -17,8 +17,15 @@ every job. Appends a row per run to bench_results/campaign.csv and keeps each
 run's `matrix --json` as bench_results/campaign_PLAN_MODE.json.
 
 On a machine shared with other work, run it at a raised priority (as root:
-`nice -n -15 …`) and read the load columns: they say how much of the machine
-the benchmark really had. `--src DIR` runs the package from DIR (e.g. a
+`--nice -15`) and read the load columns: they say how much of the machine the
+benchmark really had. With the kernel's autogroup scheduling
+(/proc/sys/kernel/sched_autogroup_enabled = 1) CPU time is shared between
+*sessions* first, and `nice` only ranks processes inside one session; every
+engine process starts a session of its own (so that a kill takes its whole
+group), so a plain `nice -n -15 python …` does not reach the engines. `--nice N`
+therefore runs the matrix in a session of its own and, every 0.2 s, sets the
+autogroup nice (/proc/PID/autogroup) and the nice of the matrix process and
+every process below it (Dask workers, engines) to N. `--src DIR` runs the package from DIR (e.g. a
 `git archive` of HEAD) instead of this tree, so edits other people make to the
 tree during a long run cannot reach the workers half-written.
 """
@@ -55,12 +62,42 @@ class LoadSampler(threading.Thread):
             self.seen.append(os.getloadavg()[0])
 
 
+class Booster(threading.Thread):
+    """Every 0.2 s: nice `level` for the process tree under `pid`, also the autogroup
+    of each (engines run in sessions, hence autogroups, of their own)."""
+
+    def __init__(self, pid: int, level: int):
+        super().__init__(daemon=True)
+        self.pid, self.level, self.done = pid, level, threading.Event()
+        self.seen: set[int] = set()
+
+    def run(self):
+        import psutil
+
+        while not self.done.is_set():
+            try:
+                tree = [psutil.Process(self.pid)] + psutil.Process(self.pid).children(recursive=True)
+            except psutil.NoSuchProcess:
+                return
+            for proc in tree:
+                if proc.pid in self.seen:
+                    continue
+                try:
+                    os.setpriority(os.PRIO_PROCESS, proc.pid, self.level)
+                    Path(f"/proc/{proc.pid}/autogroup").write_text(str(self.level))
+                    self.seen.add(proc.pid)
+                except (OSError, psutil.Error):
+                    pass
+            self.done.wait(0.2)
+
+
 def children_cpu() -> float:
     ru = resource.getrusage(resource.RUSAGE_CHILDREN)
     return ru.ru_utime + ru.ru_stime
 
 
-def run(plan: str, mode: str, workers: int | None, timeout_env: str | None, keep: Path, src: Path) -> dict:
+def run(plan: str, mode: str, workers: int | None, timeout_env: str | None, keep: Path, src: Path,
+        nice: int | None) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
         out = Path(tmp) / "result.json"
         argv = CLI + ["matrix", plan, "--no-cache", "--json", str(out)]
@@ -71,13 +108,24 @@ def run(plan: str, mode: str, workers: int | None, timeout_env: str | None, keep
         sampler = LoadSampler()
         cpu0, t0 = children_cpu(), time.monotonic()
         sampler.start()
-        proc = subprocess.run(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        wall, cpu = time.monotonic() - t0, children_cpu() - cpu0
+        with tempfile.TemporaryFile("w+") as out_f, tempfile.TemporaryFile("w+") as err_f:
+            proc = subprocess.Popen(argv, env=env, stdout=out_f, stderr=err_f, text=True,
+                                    start_new_session=nice is not None)
+            booster = Booster(proc.pid, nice) if nice is not None else None
+            if booster:
+                booster.start()
+            proc.wait()
+            wall, cpu = time.monotonic() - t0, children_cpu() - cpu0
+            if booster:
+                booster.done.set()
+                booster.join()
+            err_f.seek(0)
+            stderr = err_f.read()
         sampler.done.set()
         sampler.join()
         load_end = os.getloadavg()[0]
         if proc.returncode not in (0, 1, 2) or not out.exists():
-            sys.exit(f"{mode} run failed (exit {proc.returncode}):\n{proc.stderr[-2000:]}")
+            sys.exit(f"{mode} run failed (exit {proc.returncode}):\n{stderr[-2000:]}")
         data = json.loads(out.read_text())
         keep.parent.mkdir(parents=True, exist_ok=True)
         (keep.parent / f"{keep.stem}_{Path(plan).stem}_{mode}.json").write_text(out.read_text())
@@ -90,7 +138,8 @@ def run(plan: str, mode: str, workers: int | None, timeout_env: str | None, keep
         "job_cpu_sum_s": round(sum(j.get("cpu", 0.0) for j in jobs), 1),
         "verdicts": " ".join(f"{k}={v}" for k, v in sorted(Counter(j["verdict"] for j in jobs).items())),
         "load_start": round(sampler.seen[0], 2), "load_max": round(max(sampler.seen + [load_end]), 2),
-        "load_end": round(load_end, 2), "nice": os.getpriority(os.PRIO_PROCESS, 0), "cpus": os.cpu_count(),
+        "load_end": round(load_end, 2), "nice": nice if nice is not None else os.getpriority(os.PRIO_PROCESS, 0),
+        "cpus": os.cpu_count(), "boosted": len(booster.seen) if booster else 0,
         "_by_label": {j["label"]: j["verdict"] for j in jobs},
         "_slowest": sorted(((j["wall"], j.get("cpu", 0.0), j["label"], j["verdict"], j["method"]) for j in jobs),
                            reverse=True)[:5],
@@ -121,18 +170,20 @@ def main() -> int:
     ap.add_argument("--only", choices=["serial", "cluster"], help="run just one of the two")
     ap.add_argument("--timeout", help="BTM_VERIFY_TIMEOUT for jobs whose plan gives none (seconds)")
     ap.add_argument("--src", default=str(ROOT / "src"), help="the folder holding the btm_verify package to run")
+    ap.add_argument("--nice", type=int, help="run the matrix and everything under it at this nice value, "
+                    "autogroups included (negative: root only)")
     ap.add_argument("--csv", default=str(ROOT / "bench_results" / "campaign.csv"))
     args = ap.parse_args()
 
     rows = []
     for mode in ("serial", "cluster"):
         if args.only in (None, mode):
-            row = run(args.plan, mode, args.workers, args.timeout, Path(args.csv), Path(args.src))
+            row = run(args.plan, mode, args.workers, args.timeout, Path(args.csv), Path(args.src), args.nice)
             rows.append(row)
             print(f"{mode:8} {row['jobs']:4d} jobs  wall {row['wall_s']:8.1f} s  cpu {row['cpu_s']:8.1f} s  "
                   f"jobs' own wall {row['job_wall_sum_s']:8.1f} s, cpu {row['job_cpu_sum_s']:8.1f} s  "
                   f"load {row['load_start']:.2f} (max {row['load_max']:.2f}, end {row['load_end']:.2f})  "
-                  f"nice {row['nice']}  {row['verdicts']}", flush=True)
+                  f"nice {row['nice']} ({row['boosted']} processes)  {row['verdicts']}", flush=True)
             for wall, cpu, label, verdict, method in row["_slowest"]:
                 print(f"    {wall:7.1f} s wall {cpu:7.1f} s cpu  {label}: {verdict} ({method})", flush=True)
             for label, verdict, message in row["_faults"]:
