@@ -232,7 +232,9 @@ timeout = 0.3
     out = capsys.readouterr()
     got = jobs_of(tmp_path / "r.json")
     assert got[("drone_10x10_dense", "liveness", ())]["verdict"] == "timeout"
-    assert "no verdict within 0.3 s" in got[("drone_10x10_dense", "liveness", ())]["message"]
+    # the check's step, or on a loaded machine already the model build, hit the 0.3 s
+    message = got[("drone_10x10_dense", "liveness", ())]["message"]
+    assert "no verdict within 0.3 s" in message or "took longer than 0.3 s building the model" in message
     assert got[("drone_10x10_dense", "safety", ())]["verdict"] == "holds"
     assert code == 2 and "1 timeout" in out.out
 
