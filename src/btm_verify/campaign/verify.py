@@ -32,9 +32,8 @@ def check_spec(path: str, spec: str, without=(), encoding="dfa", engine=None, me
                bound=None, timeout=None, translator="builtin") -> Outcome:
     """Check one spec of the model at `path` (see the module docstring)."""
     from .. import api
-    from ..engines.abc import choose_engine
 
-    eng = choose_engine(engine, method, timeout=timeout)
+    eng = _engine(engine, method, timeout)
     done = api.check(path, specs=[spec], without_monitors=list(without), encoding=encoding,
                      translator=translator, engine=eng, method=method, bound=bound,
                      timeout=timeout)
@@ -49,6 +48,17 @@ def check_spec(path: str, spec: str, without=(), encoding="dfa", engine=None, me
         message=res.message, trace=trace.to_dict() if trace is not None else None,
         ticks=len(trace.ticks) if trace is not None else None,
         lasso=trace is not None and trace.loop_start is not None)
+
+
+_ENGINES: dict = {}  # (engine, method) -> Engine: probed once per worker process
+
+
+def _engine(engine, method, timeout=None):
+    from ..engines.abc import choose_engine
+
+    if (engine, method) not in _ENGINES:
+        _ENGINES[engine, method] = choose_engine(engine, method, timeout=timeout)
+    return _ENGINES[engine, method]
 
 
 def engine_identity(engine=None, method="auto") -> str:

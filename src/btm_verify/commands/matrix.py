@@ -10,7 +10,10 @@ no violation; also bad input).
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..campaign.session import add_execution_arguments, run_jobs
+from ..engines.base import timeout_arg
 
 
 def add_arguments(p):
@@ -19,10 +22,15 @@ def add_arguments(p):
     p.add_argument("--json", metavar="PATH", help="write every job's result as JSON")
     p.add_argument("--junit", metavar="PATH", help="write a JUnit XML report (one suite per model)")
     p.add_argument("--force", action="store_true", help="replace output files btm-verify did not write")
+    p.add_argument("--timeout", type=timeout_arg, metavar="S",
+                   help="seconds per engine step of every job, instead of the plan's timeouts")
 
 
 def run(args) -> int:
     from ..campaign import expand, load_plan
 
     plan = load_plan(args.plan)
-    return run_jobs(plan.name, expand(plan), args, inputs=[plan.file])
+    jobs = expand(plan)
+    if args.timeout is not None:
+        jobs = [replace(j, timeout=args.timeout) for j in jobs]
+    return run_jobs(plan.name, jobs, args, inputs=[plan.file])
