@@ -78,6 +78,28 @@ without_monitor = ["each"]
         ("never_claim", "bounded", ("no_reversal",))]
 
 
+
+def test_top_level_spec_tables_are_defaults_of_every_part(tmp_path):
+    plan = write_plan(tmp_path / "p.toml", f"""
+models = ["{MODELS}/drone_10x10_sparse.bt"]
+specs = ["safety", "liveness"]
+[spec.safety]
+engines = ["abc"]
+[spec.liveness]
+engines = ["portfolio"]
+[[matrix]]
+without_monitor = ["none"]
+[matrix.spec.liveness]
+engines = ["nusmv"]
+methods = ["bdd"]
+[[matrix]]
+without_monitor = ["each"]
+""")
+    got = [(j.without, j.spec, j.engine, j.method) for j in expand(load_plan(plan))]
+    assert got == [((), "safety", "abc", "auto"), ((), "liveness", "nusmv", "bdd"),
+                   (("collision",), "safety", "abc", "auto"), (("collision",), "liveness", "portfolio", "auto"),
+                   (("loop",), "safety", "abc", "auto"), (("loop",), "liveness", "portfolio", "auto")]
+
 @pytest.mark.parametrize("text, where, words", [
     ('models = ["nothing/*.bt"]\n', ":1:1:", "matches no file"),
     ('models = ["x.bt"]\nspecz = 1\n', ":2:1:", "unknown key 'specz'"),

@@ -105,7 +105,8 @@ def plan_from_dict(data: dict, file: str, base: Path) -> Plan:
     """A plan from parsed TOML (`base`: the folder model globs are relative to).
 
     Without `[[matrix]]` tables the top level is the one part; with them, each
-    `[[matrix]]` is a part and the top-level keys are their defaults."""
+    `[[matrix]]` is a part and the top-level keys are their defaults (also the
+    top-level `[spec.NAME]` tables: a part's `[matrix.spec.NAME]` replaces one)."""
     unknown = sorted(set(data) - KNOWN_KEYS - {"matrix"})
     if unknown:
         raise _bad(file, f"unknown key {unknown[0]!r}", "known keys: " + ", ".join(sorted(KNOWN_KEYS | {"matrix"})),
@@ -123,7 +124,10 @@ def plan_from_dict(data: dict, file: str, base: Path) -> Plan:
             bad = sorted(set(table) - KNOWN_KEYS)
             if bad:
                 raise _bad(file, f"{where}unknown key {bad[0]!r}", key=bad[0])
-        parts.append(_part(file, base, {**top, **(table or {})}, where))
+        merged = {**top, **(table or {})}
+        if table is not None and isinstance(top.get("spec"), dict) and isinstance(table.get("spec"), dict):
+            merged["spec"] = {**top["spec"], **table["spec"]}  # [spec.X] of the top level stay defaults
+        parts.append(_part(file, base, merged, where))
     return Plan(file, str(data.get("name") or Path(file).stem), parts)
 
 
