@@ -54,7 +54,7 @@ def crashing_drone():
     return api.lower(str(ROOT / "models" / "drone_10x10.bt"), without_monitors=["collision"])
 
 
-@pytest.mark.parametrize("method", ["pdr", "int", "bmc3", "dprove"])
+@pytest.mark.parametrize("method", ["pdr", "int", "bmc3", "dprove", "kind"])
 def test_every_abc_method_finds_the_confirmed_crash(crashing_drone, method):
     from btm_verify import api
     result = api.check(crashing_drone, ["safety"], engine=find_abc(), method=method, timeout=120)
