@@ -171,8 +171,9 @@ def render(ts: TransitionSystem) -> str:
             assigns.append(f"init({v.name}) := {_init_str(v.init)};")
         if v.name in by_var:
             f = by_var[v.name]
-            assigns.append(f"next({v.name}) := ({pr(f.cond)} ? {choice_set(ctypes[f.choice], type_str)} : "
-                           f"{pr(f.prev)}); -- the choice {f.choice}")
+            values = choice_set(ctypes[f.choice], type_str)
+            value = values if f.cond is None else f"({pr(f.cond)} ? {values} : {pr(f.prev)})"
+            assigns.append(f"next({v.name}) := {value}; -- the choice {f.choice}")
         elif v.next is not None:
             assigns.append(f"next({v.name}) := {pr(v.next, top=True)};")
     invars = [f"{a.name} = {pr(a.expr)}" for a in ts.aux_vars]

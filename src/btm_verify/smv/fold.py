@@ -31,8 +31,8 @@ from ..ir.ts import BoolT, Const, Ite, Op, Ref, refs
 class Fold:
     choice: str       # the choice VAR that disappears
     var: str          # the state variable whose next() takes the set
-    cond: object      # Expr: the statement runs
-    prev: object      # Expr: the value otherwise
+    cond: object      # Expr: the statement runs (None: always)
+    prev: object      # Expr: the value otherwise (None: always)
     defines: list = field(default_factory=list)  # the stage defines that disappear (first = the write)
 
 
@@ -94,7 +94,11 @@ def fold_choices(ts) -> Folded:
             continue
         d = defines[writes[0][1]]
         e = d.expr
-        if not (isinstance(e, Ite) and e.then == Ref(c.name) and c.name not in refs(e.cond) | refs(e.other)):
+        if e == Ref(c.name):  # the statement always runs
+            cond, prev = None, None
+        elif isinstance(e, Ite) and e.then == Ref(c.name) and c.name not in refs(e.cond) | refs(e.other):
+            cond, prev = e.cond, e.other
+        else:
             continue
         chain, name = [d.name], d.name
         while True:  # aliases `v_s2 := v_s1` down to `next(v) := v_sK`
@@ -114,7 +118,7 @@ def fold_choices(ts) -> Folded:
             break
         if chain is None:
             continue
-        out.folds.append(Fold(c.name, var, e.cond, e.other, chain))
+        out.folds.append(Fold(c.name, var, cond, prev, chain))
         out.removed |= {c.name, *chain}
         out.invars |= {w[1] for w in pins}
     return out
