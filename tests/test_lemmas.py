@@ -110,3 +110,26 @@ def test_models_without_lemmas_keep_their_table(tmp_path, nusmv):
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "assumes" not in proc.stdout and "lemma" not in proc.stdout
+
+
+# A deliberately slow ABC: hangs on the circuit of the lemma `slow_lemma` (named in
+# the .aig's comment), is the real berkeley-abc for everything else.
+SLOW_ABC = """#!/bin/sh
+f=$(echo "$2" | sed -n 's/^read_aiger \\([^;]*\\);.*/\\1/p')
+if [ -n "$f" ] && grep -aq "slow_lemma" "$f"; then sleep 300; fi
+exec "{abc}" "$@"
+"""
+
+
+def test_lemma_that_times_out_is_not_assumed(tmp_path, abc):
+    slow = tmp_path / "slow-abc"
+    slow.write_text(SLOW_ABC.format(abc=abc.path))
+    slow.chmod(0o755)
+    f = _write(tmp_path, EVENS + "lemma slow_lemma = x mod 2 == 0\nspec never7 = invariant x != 7\n")
+    result = api.check(str(f), engine=str(slow), method="kind", timeout=3)
+    assert result.fault is None
+    rows = _rows(result)
+    lemma = rows["slow_lemma"]
+    assert lemma.result.verdict == "timeout" and not lemma.assumed and "timeout" in lemma.result.message
+    assert rows["never7"].result.verdict == "holds" and rows["never7"].assumes == ()
+    assert result.exit_code == 2  # no verdict for a claim of the model

@@ -205,8 +205,20 @@ class _Runner:
             return self.engine.check(source, [Property(p.name, p.kind) for p in props],
                                      on_progress=self.progress, **self.options)
         except EngineError as exc:
+            if len(props) == 1 and specs[0].lemma and exc.message.startswith("timeout") and not exc.partial:
+                return [self._timed_out(props[0], exc)]  # not assumed; the check goes on
             self.out.fault = exc
             return exc.partial
+
+    def _timed_out(self, prop, exc):
+        """The result of a lemma whose engine (ABC: a timeout is a fault) took too long."""
+        from .engines.base import resolve_timeout
+        from .engines.results import PropertyResult
+
+        result = PropertyResult(prop.name, prop.kind, "timeout", self.engine.name, self.options["method"],
+                                resolve_timeout(self.options["timeout"]), message=exc.message)
+        self.progress(result)
+        return result
 
 
 def _report(lowered, spec, res, assumes: tuple = (), proved: bool = False) -> SpecReport:
