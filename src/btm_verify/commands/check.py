@@ -9,6 +9,7 @@ Exit code 0 if every checked spec holds, 1 if one is violated, 2 on any error
 """
 from __future__ import annotations
 
+import argparse
 import sys
 import threading
 import time
@@ -26,6 +27,14 @@ from ._shared import (Elapsed, add_force_argument, add_model_arguments, add_node
                       nonnegative_int, show_view)
 
 
+class _MethodGiven(argparse.Action):
+    """`--method M`, remembering that it was given (`--method auto` races, the default does not)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace.method_given = True
+
+
 def add_arguments(p):
     add_model_arguments(p)
     p.add_argument("--spec", action="append", default=[], metavar="NAME",
@@ -36,7 +45,10 @@ def add_arguments(p):
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv / abc / portfolio")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove", "kind"],
-                   default="auto", help="pdr, int, bmc3, dprove, kind: ABC's (docs/engines-abc.md)")
+                   default="auto", action=_MethodGiven,
+                   help="auto given explicitly: NuSMV's BDDs race ABC on 2+ cores (the default without "
+                        "--method: the BDD engine alone); pdr, int, bmc3, dprove, kind: ABC's "
+                        "(docs/engines-abc.md)")
     p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc); k-induction depth with kind (default 3)")
     p.add_argument("--timeout", type=timeout_arg, metavar="S", help=timeout_help())
     p.add_argument("--interactive", action="store_true", help="one interactive engine session for all specs")
@@ -70,7 +82,8 @@ def run(args) -> int:
     junit_out = outputs.file(args.junit, "--junit") if args.junit else None
     from ..engines.abc import choose_engine
 
-    engine = choose_engine(args.engine, args.method, timeout=args.timeout)
+    engine = choose_engine(args.engine, args.method, timeout=args.timeout,
+                           race=getattr(args, "method_given", False))
     if smv_out is not None:
         outputs.write_text(smv_out, lowered.smv)
     build_seconds = time.monotonic() - started

@@ -276,10 +276,12 @@ def find_abc(explicit: str | os.PathLike | None = None, timeout: float | None = 
                       hint="install the Debian package berkeley-abc, or pass --engine /path/to/abc")
 
 
-def choose_engine(explicit, method: str, timeout: float | None = None) -> Engine:
+def choose_engine(explicit, method: str, timeout: float | None = None, race: bool = False) -> Engine:
     """The engine for `--engine`/`--method`: ``portfolio`` races the first BDD engine found
     against ABC (engines/portfolio.py); any other explicit engine wins; ABC's own methods
-    mean ABC; `ic3` means nuXmv's IC3 when nuXmv is found, else ABC's pdr."""
+    mean ABC; `ic3` means nuXmv's IC3 when nuXmv is found, else ABC's pdr. `race`
+    (`check --method auto` given explicitly): the portfolio when 2+ cores and both
+    engines are there (`portfolio.auto_engine`), else the one engine found."""
     from .discovery import find_engine
     if explicit and str(explicit).lower() == "portfolio":
         from .portfolio import Portfolio
@@ -288,6 +290,9 @@ def choose_engine(explicit, method: str, timeout: float | None = None) -> Engine
         return find_engine(explicit, timeout=timeout)
     if method in ABC_METHODS:
         return find_abc(None, timeout)
+    if race and method == "auto":
+        from .portfolio import auto_engine
+        return auto_engine(timeout)
     engine = find_engine(None, timeout=timeout)
     if method == "ic3" and "ic3" not in engine.capabilities:
         return find_abc(None, timeout)

@@ -1,17 +1,25 @@
-"""The portfolio: NuSMV's BDDs and ABC's PDR race on each property; the first verdict wins.
+"""The portfolio: a BDD engine and ABC race on each property; the first verdict wins.
 
 `Portfolio(bdd_engine, abc)` is an Engine that takes the same AIGER problem as
 ABC (which also carries the .smv path, `problem.smv_path`). For each property
 both sides start at once, each in a thread of its own that runs its engine
-in a process group of its own. The first *verdict* (holds or violated) wins;
-an `unknown` or a fault on one side leaves the race to the other. The losing
-side's process groups are killed (SIGKILL) and its thread joined before the
-next property starts, so no process and no temporary file outlives the race.
-The result's `engine` is the winner and its `method` reads e.g.
-``pdr (abc won)`` or ``bdd (nusmv won)``.
+in a process group of its own: the BDD engine with `bdd`, ABC with its best
+method for the kind (`ABC.auto_method`: `kind` for invariants, `pdr` on the
+liveness-to-safety product of `G F p`). The first *verdict* (holds or
+violated) wins; an `unknown` or a fault on one side leaves the race to the
+other. The losing side's process groups are killed (SIGKILL) and its thread
+joined before the next property starts, so no process and no temporary file
+outlives the race. The result's `engine` is the winner and its `method` reads
+e.g. ``kind (abc won)`` or ``bdd (nusmv won)``.
 
-Properties ABC cannot encode (CTL other than AG AF p) go to the BDD engine
-alone; on a single core there is no race, the BDD engine checks everything.
+ABC finds liveness counterexamples (lassos) in seconds but proves no drone
+liveness, so on `G F p` its side stops after `LIVENESS_BUDGET` seconds (an
+`unknown` that leaves the core to the BDD engine). Properties ABC cannot encode
+(CTL other than AG AF p, LTL other than G F p) go to the BDD engine alone; on a
+single core there is no race, the BDD engine checks everything.
+
+`auto_engine()` is what `check --method auto` uses: the portfolio when a BDD
+engine and ABC are both found and there are 2+ cores, else the one engine found.
 """
 from __future__ import annotations
 
@@ -25,6 +33,10 @@ from ..errors import EngineError
 from . import processes
 from .base import Engine, resolve_timeout
 from .results import Property, PropertyResult
+
+
+#: seconds ABC may spend on a liveness property (G F p, AG AF p) in a race
+LIVENESS_BUDGET = 60.0
 
 
 def cores() -> int:
@@ -70,10 +82,24 @@ class Portfolio(Engine):
     def race(self, problem, prop: Property, timeout: float, memory_limit: int | None) -> PropertyResult:
         """Both engines on `prop`; the first verdict, the loser killed."""
         done: queue.Queue = queue.Queue()
+        method = self.abc.auto_method(prop.kind)
+        budget = timeout if prop.kind == "invariant" else min(timeout, LIVENESS_BUDGET)
+
+        def abc_side() -> PropertyResult:
+            try:
+                return self.abc.check_one(problem, prop, method, self.abc.effective_bound(method, None),
+                                          budget, memory_limit)
+            except EngineError as exc:
+                if budget < timeout and exc.message.startswith("timeout:"):  # its budget, not the step's
+                    return PropertyResult(name=prop.name, kind=prop.kind, verdict="unknown",
+                                          engine=self.abc.name, method=method, seconds=budget,
+                                          message=f"no verdict within ABC's {budget:g} s budget")
+                raise
+
         sides = {
             "bdd": lambda: self.bdd.check(problem.smv_path, [prop], method="bdd", timeout=timeout,
                                           memory_limit=memory_limit)[0],
-            "abc": lambda: self.abc.check_one(problem, prop, "pdr", None, timeout, memory_limit),
+            "abc": abc_side,
         }
         if prop.kind != "invariant":
             problem.write(prop.name, os.devnull)  # build the liveness product before the race
@@ -82,12 +108,12 @@ class Portfolio(Engine):
             t = threading.Thread(target=_run_side, args=(side, fn, done), daemon=True)
             threads[side] = t
             t.start()
-        winner, faults, unknown = None, [], None
+        winner, faults, unknown = None, {}, None
         try:
             for _ in sides:
                 side, res, exc = done.get()
                 if exc is not None:
-                    faults.append(exc)
+                    faults[side] = exc
                 elif res.verdict == "unknown":
                     unknown = unknown or res
                 else:
@@ -99,9 +125,24 @@ class Portfolio(Engine):
         if winner is None:
             if unknown is not None:
                 return unknown
-            raise faults[0]
-        method = f"{winner.method} ({winner.engine} won)"
-        return replace(winner, method=method)
+            raise faults.get("bdd") or faults["abc"]  # the BDD engine's fault says more
+        return replace(winner, method=f"{winner.method} ({winner.engine} won)")
+
+
+def auto_engine(timeout: float | None = None) -> Engine:
+    """`--method auto`: the first engine found (`find_engine`), raced against ABC in a
+    Portfolio when it is a BDD engine, ABC is found too and there are 2+ cores."""
+    from .abc import ABC, find_abc
+    from .discovery import find_engine
+
+    engine = find_engine(None, timeout=timeout)
+    if isinstance(engine, ABC) or cores() < 2:
+        return engine
+    try:
+        abc = find_abc(None, timeout)
+    except EngineError:  # no ABC: the BDD engine alone
+        return engine
+    return Portfolio(engine, abc)
 
 
 def _run_side(side: str, fn, done: queue.Queue) -> None:
