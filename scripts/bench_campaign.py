@@ -96,15 +96,14 @@ def children_cpu() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
-def run(plan: str, mode: str, workers: int | None, timeout_env: str | None, keep: Path, src: Path,
+def run(plan: str, mode: str, workers: int | None, timeout: str | None, keep: Path, src: Path,
         nice: int | None) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
         out = Path(tmp) / "result.json"
         argv = CLI + ["matrix", plan, "--no-cache", "--json", str(out)]
         argv += ["--serial"] if mode == "serial" else (["--workers", str(workers)] if workers else [])
+        argv += ["--timeout", timeout] if timeout else []
         env = dict(os.environ, PYTHONPATH=str(src))
-        if timeout_env:
-            env["BTM_VERIFY_TIMEOUT"] = timeout_env
         sampler = LoadSampler()
         cpu0, t0 = children_cpu(), time.monotonic()
         sampler.start()
@@ -168,7 +167,7 @@ def main() -> int:
     ap.add_argument("plan", nargs="?", default=str(ROOT / "specs" / "drones_small.toml"))
     ap.add_argument("--workers", type=int, help="LocalCluster workers (default: one per core)")
     ap.add_argument("--only", choices=["serial", "cluster"], help="run just one of the two")
-    ap.add_argument("--timeout", help="BTM_VERIFY_TIMEOUT for jobs whose plan gives none (seconds)")
+    ap.add_argument("--timeout", help="seconds per engine step of every job (matrix --timeout), instead of the plan's")
     ap.add_argument("--src", default=str(ROOT / "src"), help="the folder holding the btm_verify package to run")
     ap.add_argument("--nice", type=int, help="run the matrix and everything under it at this nice value, "
                     "autogroups included (negative: root only)")
