@@ -192,6 +192,11 @@ class _Runner:
             from .smv.emit import assumptions
 
             smv_path.write_text(self.lowered.smv + assumptions(self.lowered.ts, lemma_props))
+            from .smv.order import order_text
+
+            order = order_text(self.lowered.ts)  # NuSMV's BDD order, passed as -i (smv/order.py)
+            if order is not None:
+                smv_path.with_suffix(".ord").write_text(order)
         source = smv_path
         if getattr(self.engine, "input_format", "smv") == "aiger":  # ABC and the portfolio
             if self.problem is None:

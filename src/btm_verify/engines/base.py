@@ -187,11 +187,18 @@ class Engine:
 
     # --- running ------------------------------------------------------------------------------
 
+    @staticmethod
+    def order_argv(smv: Path) -> list[str]:
+        """``-i model.ord`` when a variable order file sits next to the model (btm-verify
+        writes one for models with comparator groups, smv/order.py), else nothing."""
+        order = Path(smv).with_suffix(".ord")
+        return ["-i", str(order)] if order.is_file() else []
+
     def batch_argv(self, script: Path, smv: Path) -> list[str]:
-        return [str(self.path), "-source", str(script), str(smv)]
+        return [str(self.path), *self.order_argv(smv), "-source", str(script), str(smv)]
 
     def interactive_argv(self, smv: Path) -> list[str]:
-        return [str(self.path), "-int", str(smv)]
+        return [str(self.path), *self.order_argv(smv), "-int", str(smv)]
 
     def check(self, smv_path, properties: Sequence[Property], method: str = "auto",
               bound: int | None = None, timeout: float | None = None,

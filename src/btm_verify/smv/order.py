@@ -1,0 +1,145 @@
+"""A BDD variable order for NuSMV/nuXmv (``-i FILE``), read off the transition system.
+
+NuSMV names the bits of a variable with n values ``v.(k-1)`` … ``v.0``, k = ceil(log2 n)
+(a boolean is its own bit; a variable of one value has none). The order:
+
+1. *comparator groups*: state variables compared for equality with each other
+   (``x = goal_x``) form one group whose bits are interleaved, most significant
+   first, the classic order for a comparator; groups in declaration order; after
+   each group the choices that become a member's next value (``goal_x`` takes
+   ``ch_goal_x`` when a new goal is drawn), their bits not interleaved;
+2. the pinned shared sub-expressions (AuxVar: a VAR fixed by an INVAR);
+3. the state of monitor module instances (``mon_loop.q``);
+4. the other choices (free in every state), last.
+
+Names the model does not declare (a folded choice) are ignored by NuSMV and
+variables not listed are placed after the others, so the order never changes a
+verdict, only BDD sizes. `variable_order` returns None when no two state
+variables are compared for equality (NuSMV's own heuristic order stays), and for
+models with an explicit declaration order (`ts.var_blocks`, BT.CPP trees).
+Measured on the drone (docs/engines-abc.md, Liveness): the choices after their
+group keep the sparse grids as fast as NuSMV's own order while the dense ones
+get 2-3x faster; interleaving the choices too was slower on both.
+"""
+from __future__ import annotations
+
+from ..ir.ts import BoolT, Case, EnumT, Expr, IntT, Ite, Op, Ref, TransitionSystem
+
+
+def bits(name: str, typ) -> list[str]:
+    """NuSMV's bits of a variable, most significant first."""
+    if isinstance(typ, BoolT):
+        return [name]
+    n = typ.size() if isinstance(typ, (IntT, EnumT)) else 0
+    k = (n - 1).bit_length() if n > 1 else 0
+    return [f"{name}.{i}" for i in reversed(range(k))]
+
+
+def _equalities(e: Expr, names: set, out: list) -> None:
+    """(a, b) for every ``a = b`` / ``a != b`` between two of `names` inside `e`."""
+    stack = [e]
+    seen = set()
+    while stack:
+        x = stack.pop()
+        if id(x) in seen:
+            continue
+        seen.add(id(x))
+        if isinstance(x, Op) and x.op in ("eq", "ne") and len(x.args) == 2:
+            a, b = x.args
+            if isinstance(a, Ref) and isinstance(b, Ref) and a.name in names and b.name in names \
+                    and a.name != b.name:
+                out.append((a.name, b.name))
+        for v in vars(x).values() if hasattr(x, "__dict__") else ():
+            if isinstance(v, Expr):
+                stack.append(v)
+            elif isinstance(v, tuple):
+                for w in v:
+                    if isinstance(w, Expr):
+                        stack.append(w)
+                    elif isinstance(w, tuple):
+                        stack.extend(u for u in w if isinstance(u, Expr))
+
+
+def _fed_choices(e: Expr, defines: dict, choices: set, out: list, depth: int = 0) -> None:
+    """Choices that can be `e`'s value: through definitions and the value arms of
+    if-then-else and case (never their conditions)."""
+    if depth > 50:
+        return
+    if isinstance(e, Ref):
+        if e.name in choices and e.name not in out:
+            out.append(e.name)
+        elif e.name in defines:
+            _fed_choices(defines[e.name], defines, choices, out, depth + 1)
+    elif isinstance(e, Ite):
+        _fed_choices(e.then, defines, choices, out, depth + 1)
+        _fed_choices(e.other, defines, choices, out, depth + 1)
+    elif isinstance(e, Case):
+        for _, v in e.arms:
+            _fed_choices(v, defines, choices, out, depth + 1)
+        _fed_choices(e.default, defines, choices, out, depth + 1)
+
+
+def _interleave(lists: list[list[str]]) -> list[str]:
+    out = []
+    for i in range(max((len(x) for x in lists), default=0)):
+        for x in lists:
+            j = i - (max(len(y) for y in lists) - len(x))  # align the least significant bits
+            if 0 <= j < len(x):
+                out.append(x[j])
+    return out
+
+
+def variable_order(ts: TransitionSystem) -> list[str] | None:
+    """The bit order (see the module docstring), or None to keep NuSMV's own."""
+    if ts.var_blocks:
+        return None
+    state = {v.name: v for v in ts.state_vars}
+    pairs: list = []
+    for group in (ts.defines, ts.aux_vars, ts.specs, ts.invars):
+        for d in group:
+            _equalities(d if isinstance(d, Expr) else d.expr, set(state), pairs)
+    if not pairs:
+        return None
+    parent = {n: n for n in state}
+
+    def root(n):
+        while parent[n] != n:
+            parent[n] = parent[parent[n]]
+            n = parent[n]
+        return n
+
+    for a, b in pairs:
+        parent[root(a)] = root(b)
+    defines = {d.name: d.expr for d in ts.defines}
+    choice_types = {c.name: c.type for c in ts.choices}
+    order, done, placed = [], set(), set()
+    for v in ts.state_vars:  # declaration order; a group where its first member is declared
+        r = root(v.name)
+        if r in done:
+            continue
+        done.add(r)
+        members = [w for w in ts.state_vars if root(w.name) == r]
+        order += _interleave([bits(w.name, w.type) for w in members])
+        fed: list = []
+        for w in members:
+            if w.next is not None:
+                _fed_choices(w.next, defines, set(choice_types) - placed, fed)
+        for c in fed:
+            placed.add(c)
+            order += bits(c, choice_types[c])
+    for a in ts.aux_vars:
+        order += bits(a.name, a.type)
+    mods = {m.name: m for m in ts.modules}
+    for inst in ts.instances:
+        for mv in mods[inst.module].vars if inst.module in mods else ():
+            order += bits(f"{inst.name}.{mv.name}", mv.type)
+    for c in ts.choices:
+        if c.name not in placed:
+            order += bits(c.name, c.type)
+    return order
+
+
+def order_text(ts: TransitionSystem) -> str | None:
+    """The order as the text of a NuSMV order file (one bit per line), or None."""
+    order = variable_order(ts)
+    return None if order is None else "\n".join(order) + "\n"
