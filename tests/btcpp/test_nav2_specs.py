@@ -80,6 +80,22 @@ def test_recovery_and_round_robin_verdicts(nusmv):
     assert refined["recovery_after_failure"] == "holds"
 
 
+def test_ctl_counterexamples_reach_the_violation(nusmv):
+    """The CTL specs are negated E-formulas, so NuSMV explains a violation by a
+    path to it (for `A & AG B` it printed the initial state only): the
+    recovery trace ends in a tick that runs a recovery action, the RoundRobin
+    trace in one that ticks a RoundRobin child again."""
+    model = load_xml(NAV2 / "navigate_to_pose_w_replanning_and_recovery.xml", spec_files=[SPECS], leaves=LEAVES)
+    verdicts, traces = _verdicts(model, nusmv)
+    assert verdicts["recovery_after_failure"] == verdicts["round_robin_fair"] == "violated"
+    recovery = traces["recovery_after_failure"]
+    last = {r.name for r in recovery.ticks[-1].nodes}
+    assert len(recovery.ticks) > 1 and any(x.startswith(("Clear", "Spin", "Wait", "BackUp")) for x in last)
+    robin = traces["round_robin_fair"]
+    children = {c.name for n in m.walk(model.root) if n.name == "RecoveryActions" for c in n.children}
+    assert len(robin.ticks) > 2 and children & {r.name for r in robin.ticks[-1].nodes}
+
+
 CYCLIC = NAV2 / "navigate_w_recovery_and_replanning_only_if_path_becomes_invalid.xml"
 
 
