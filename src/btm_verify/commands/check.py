@@ -4,6 +4,8 @@ Pipeline (btm_verify.api.check): load and check the .bt file → drop the
 monitors named by --without-monitor → build each monitor's automaton → lower
 to the IR → write the .smv → run the engine → turn each counterexample into a
 tick trace, replay it through the interpreter; this command prints them.
+The model's lemmas are proved first and assumed by the specs after them
+(lemmas.py), also with --spec.
 Exit code 0 if every checked spec holds, 1 if one is violated, 2 on any error
 (also when a verdict is unknown).
 """

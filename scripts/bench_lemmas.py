@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""The lemma and k-induction levers on the drone, ABC alone (issue 12).
+
+    python scripts/bench_lemmas.py --only 30 --only 40 --only 50 --pdr-cpu 200
+
+For each dense grid N: the .aig files the checker writes for `safety`, for the
+lemma `drone_free`, and for `safety` assuming `drone_free` (AigerProblem with
+`assumptions`), then ABC on each: k-induction (`bmc3 -F 3; ind -F 3`, what
+`--method kind` runs first) and `dc2; pdr` (what `--method pdr` runs; not on the lemma,
+whose circuit is safety's: the same condition). Every ABC
+run has a CPU cap (RLIMIT_CPU: --cpu, --pdr-cpu for pdr on safety alone);
+CPU seconds are user + sys of the ABC process, with the load average. Prints a
+Markdown table and writes bench_results/lemmas_levers.csv.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import re
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "src"))
+
+KIND, PDR = "bmc3 -F 3; ind -F 3", "dc2; pdr"
+VERDICT = {"1": "proved", "0": "counterexample", "-1": "undecided"}
+
+
+def write_aigs(model: Path, folder: Path) -> dict:
+    from btm_verify import api
+    from btm_verify.aiger import AigerProblem
+
+    lowered = api.lower(str(model))
+    problem = AigerProblem(lowered.ts)
+    name = {p.spec: p.name for p in lowered.ts.specs}
+    out = {"drone_free (the lemma)": folder / "lemma.aig", "safety, no lemma": folder / "safety.aig"}
+    problem.write(name["drone_free"], out["drone_free (the lemma)"])
+    problem.write(name["safety"], out["safety, no lemma"])
+    problem.assumptions[name["safety"]] = (name["drone_free"],)
+    out["safety assuming drone_free"] = folder / "safety_assume.aig"
+    problem.write(name["safety"], out["safety assuming drone_free"])
+    return out
+
+
+def run_abc(aig: Path, commands: str, cpu: int) -> dict:
+    def cap():
+        resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu))
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    proc = subprocess.run(["berkeley-abc", "-c", f"read_aiger {aig}; {commands}; print_status"],
+                          capture_output=True, text=True, preexec_fn=cap)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    status = re.findall(r"Status = (-?\d+)", proc.stdout)
+    return {"verdict": VERDICT.get(status[-1], status[-1]) if status else f"killed at {cpu} s CPU",
+            "cpu_s": round(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime, 2),
+            "peak_mb": after.ru_maxrss // 1024, "load": os.getloadavg()[0]}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", type=int, action="append", metavar="N", help="dense N x N grids (default 30, 40, 50)")
+    ap.add_argument("--cpu", type=int, default=300, help="CPU cap per ABC run in seconds (default 300)")
+    ap.add_argument("--pdr-cpu", type=int, default=200, help="CPU cap for pdr on safety without the lemma")
+    ap.add_argument("--out", type=Path, default=ROOT / "bench_results", help="folder of lemmas_levers.csv")
+    args = ap.parse_args(argv)
+    rows = []
+    for n in args.only or [30, 40, 50]:
+        with tempfile.TemporaryDirectory(prefix="btmv-levers-") as tmp:
+            aigs = write_aigs(ROOT / "models" / f"drone_{n}x{n}_dense.bt", Path(tmp))
+            for what, aig in aigs.items():
+                # pdr on the lemma is pdr on safety: drone_free is the same condition, the same circuit
+                for commands in (KIND,) if what.startswith("drone_free") else (KIND, PDR):
+                    cap = args.pdr_cpu if (what.startswith("safety, no") and commands == PDR) else args.cpu
+                    r = run_abc(aig, commands, cap)
+                    rows.append({"grid": f"dense {n}x{n}", "property": what, "commands": commands, **r})
+                    print(f"| {rows[-1]['grid']} | {what} | `{commands}` | {r['verdict']} | {r['cpu_s']} | "
+                          f"{r['peak_mb']} | {r['load']:.1f} |", flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    with open(args.out / "lemmas_levers.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print(f"wrote {args.out / 'lemmas_levers.csv'} ({time.strftime('%H:%M')})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
