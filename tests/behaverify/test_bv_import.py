@@ -4,12 +4,13 @@ For each BehaVerify model available on this machine, BehaVerify 1.0.0 (installed
 on first use into its own venv, as scripts/bench_behaverify.py does) writes its
 .smv with its own command line (`behaverify nuxmv TREE DIR --generate`), NuSMV
 2.5.4 checks it, and `btm-verify check` of the import must give the same verdict
-for every spec. BehaVerify's examples named in issue 13 (simple_robot,
-light_controller, DrunkenDrone, the SEFM 2023 checklists, the VMCAI 2024
-BlueROV) are not on this machine; the models checked are the fixtures in
-tests/fixtures/behaverify (written for these tests) and the paper drone models
-of ../shared/data/fmas_models that BehaVerify 1.0.0 accepts (opt-in with
-BTMV_BEHAVERIFY_FMAS=1: minutes per model).
+for every spec. BehaVerify's own examples (issue 13) are not copied into the
+repository: scripts/compare_behaverify.py compares them where they have been
+fetched (docs/migrating-from-behaverify.md). The models checked here are the
+fixtures in tests/fixtures/behaverify, written for these tests to exercise the
+constructs those examples use (robot.tree, gate.tree, rover.tree), and the
+paper drone models of ../shared/data/fmas_models that BehaVerify 1.0.0 accepts
+(opt-in with BTMV_BEHAVERIFY_FMAS=1: minutes per model).
 """
 from __future__ import annotations
 
@@ -28,9 +29,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = ROOT / "tests" / "fixtures" / "behaverify"
 sys.path.insert(0, str(ROOT / "scripts"))
 import bench_behaverify as bench  # noqa: E402  (its venv installer and max/min rewrite, read-only use)
-
-KINDS = {"INVARSPEC": "invariant", "LTLSPEC": "ltl", "CTLSPEC": "ctl"}
-
+import compare_behaverify as compare  # noqa: E402  (spec naming and check commands)
 
 @pytest.fixture(scope="module")
 def behaverify():
@@ -46,30 +45,25 @@ def nusmv() -> str:
 
 def behaverify_verdicts(exe, tree: Path, work: Path, invariants_only: bool = False) -> list:
     """[(kind, 'holds'|'violated')] per spec of `tree`, in file order, from BehaVerify's .smv on NuSMV
-    (only the INVARSPECs with `invariants_only`)."""
+    (only the INVARSPECs with `invariants_only`). Each spec is named spec_k and checked by name, one
+    command per spec in file order (NuSMV answers a plain check_ctlspec in an order of its own)."""
     r = subprocess.run([str(exe), "nuxmv", str(tree), str(work), "--generate", "--overwrite"],
                        capture_output=True, text=True)
     raw = work / "nuxmv" / (tree.stem + ".smv")
     assert r.returncode == 0 and raw.exists(), r.stderr[-2000:]
     text, _ = bench.nusmv_compat(raw.read_text())
+    text, kinds = compare.name_specs(text)
     smv = work / "bv.smv"
     smv.write_text(text)
-    kinds = re.findall(r"^(INVARSPEC|LTLSPEC|CTLSPEC)\b", text, re.M)
+    wanted = [k for k, kind in enumerate(kinds, 1) if kind == "invariant" or not invariants_only]
     script = work / "cmds"
-    checks = ("INVARSPEC",) if invariants_only else ("CTLSPEC", "LTLSPEC", "INVARSPEC")
-    commands = "".join({"CTLSPEC": "check_ctlspec\n", "LTLSPEC": "check_ltlspec\n",
-                        "INVARSPEC": "check_invar\n"}[k] for k in checks)
-    script.write_text(f"set on_failure_script_quits 1\ngo\n{commands}quit\n")
+    script.write_text("set on_failure_script_quits 1\ngo\n" + "".join(
+        f"{compare.COMMAND[kinds[k - 1]]} -P spec_{k}\n" for k in wanted) + "quit\n")
     out = subprocess.run([nusmv(), "-source", str(script), str(smv)], capture_output=True, text=True,
                          timeout=600).stdout
     found = re.findall(r"^-- (specification|invariant) .* is (true|false)$", out, re.M)
-    # check_ctlspec, check_ltlspec, check_invar: NuSMV answers kind by kind, each in file order
-    order = [i for k in checks for i, x in enumerate(kinds) if x == k]
-    assert len(found) == len(order), out[-2000:]
-    verdicts = {}
-    for i, (_what, val) in zip(order, found):
-        verdicts[i] = (KINDS[kinds[i]], "holds" if val == "true" else "violated")
-    return [verdicts[i] for i in sorted(verdicts)]
+    assert len(found) == len(wanted), out[-2000:]
+    return [(kinds[k - 1], "holds" if val == "true" else "violated") for k, (_w, val) in zip(wanted, found)]
 
 
 def our_verdicts(tree: Path, work: Path, specs=()) -> list:
@@ -197,3 +191,66 @@ def test_fmas_verdicts_equal_behaverify(behaverify, tree, tmp_path):
     # loaded 2-core machine, so it is compared by hand (docs/migrating-from-behaverify.md)
     theirs = behaverify_verdicts(behaverify, tree, tmp_path, invariants_only=True)
     assert our_verdicts(tree, tmp_path, ["spec_1"]) == theirs
+
+
+def test_choice_that_only_picks_a_next_value_is_not_state(behaverify, tmp_path):
+    """gate.tree's gust: an environment choice nothing reads in its tick is a set in next(), not a VAR
+    (smv/fold.py), so `AG EX gust = 3` holds, as in BehaVerify's .smv; its counterexamples still replay."""
+    smv = tmp_path / "gate.smv"
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "check", str(FIXTURES / "gate.tree"),
+                        "--spec", "spec_11", "--emit-smv", str(smv)], capture_output=True, text=True)
+    assert r.returncode == 1 and "confirmed" in r.stdout, r.stdout + r.stderr  # AG AX gust < 3: violated
+    text = smv.read_text()
+    assert "next(gust) := 0..3;" in text and "ch_environment_gust" not in text.split("ASSIGN")[0]
+    assert "ch_environment_lane" in text  # a choice a spec reads (after(lane)) stays state
+
+
+def test_delayed_environment_write_read_later_is_a_located_error(behaverify, tmp_path):
+    base = (FIXTURES / "rover.tree").read_text()
+    tree = tmp_path / "late_read.tree"
+    tree.write_text(base.replace("environment_checks {}", "environment_checks {\n    environment_check { "
+                                 "moved arguments {} read_variables {} condition {(gt, x, 0)} }\n}")
+                    .replace("children { short {} ahead {} }", "children { short {} ahead {} moved {} }"))
+    from btm_verify.behaverify import import_text
+
+    with pytest.raises(BtmError) as e:
+        import_text(tree)
+    line = e.value.one_line()
+    assert "a delayed write_environment of 'x'" in line and "'moved'" in line
+    assert int(line.split(":")[1]) == next(i for i, ln in enumerate(base.splitlines(), 1)
+                                           if "add, x, 1" in ln)
+
+
+@pytest.mark.parametrize("old, new, what", [
+    ("constants { cap := 2 }", "constants { 'cap' := 2 }", "a quoted name before `:=`"),
+    ("(eq, side at 2, 'north')", "(equal, side at 2, 'north')", "an operator of the older spelling"),
+    ("(eq, side at 2, 'north')", "(eq, side -1, 'north')", "a stage written `VAR -k`"),
+    ("configuration {}\n", "", "a file that does not start with `configuration {}`"),
+])
+def test_older_behaverify_syntax_is_named_where_it_is(behaverify, tmp_path, old, new, what):
+    base = (FIXTURES / "gate.tree").read_text()
+    assert base.count(old) == 1
+    text = base.replace(old, new)
+    tree = tmp_path / "old.tree"
+    tree.write_text(text)
+    from btm_verify.behaverify import import_text
+
+    with pytest.raises(BtmError) as e:
+        import_text(tree)
+    line = e.value.one_line()
+    assert f"older BehaVerify syntax, {what}" in line and "BehaVerify 1.0.0 rejects the model" in line
+    at = text.index(new) if new else text.index("enumerations")
+    assert line.startswith(f"{tree}:{text.count(chr(10), 0, at) + 1}:")
+
+
+def test_compare_script_agrees_on_a_fixture(behaverify, tmp_path):
+    out = tmp_path / "cmp.csv"
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "compare_behaverify.py"),
+                        str(FIXTURES / "rover.tree"), "--csv", str(out), "--timeout", "120"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    import csv
+
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 10 and {x["agree"] for x in rows} == {"yes"}
+    assert {x["ours"] for x in rows} == {"holds", "violated"}

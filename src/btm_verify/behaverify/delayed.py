@@ -17,8 +17,10 @@ def refs(obj, out: set | None = None) -> set:
     """Every variable name that BehaVerify's JSON `obj` refers to."""
     out = set() if out is None else out
     if isinstance(obj, dict):
-        if obj.get("_") == "variable" and obj.get("_ref"):
+        if obj.get("_") == "variable" and obj.get("_ref"):  # a statement's target
             out.add(obj["_ref"])
+        if obj.get("_") == "constant_or_reference" and isinstance(obj.get("reference"), str):
+            out.add(obj["reference"])  # a name read in an expression (variable, constant or loop variable)
         for k, v in obj.items():
             if k not in ("_", "_at", "_ref"):
                 refs(v, out)
@@ -65,6 +67,8 @@ class Delayed:
                     return
                 if obj.get("_") == "variable" and obj.get("_ref"):
                     acc.add(obj["_ref"])
+                if obj.get("_") == "constant_or_reference" and isinstance(obj.get("reference"), str):
+                    acc.add(obj["reference"])
                 for k, v in obj.items():
                     if k not in ("_", "_at", "_ref"):
                         walk(v, acc)
@@ -101,7 +105,6 @@ class Delayed:
                     touched, writes = self._footprint(later)
                     clash = ({target} & touched) or (writes & (used - {target}))
                     if clash:
-                        self.fail(vs, f"a delayed write_environment of '{target}' whose end-of-tick value "
-                                      f"'{later}' (ticked later) would see differently (it uses "
-                                      f"'{sorted(clash)[0]}')",
+                        self.fail(vs, f"a delayed write_environment of '{target}' that '{later}', ticked "
+                                      f"later in the tick, would see too early (it uses '{sorted(clash)[0]}')",
                                   "mark the statement instant if the write should take effect at once")
