@@ -1,12 +1,11 @@
 """The BDD variable order file (smv/order.py): NuSMV's bit names, comparator groups
 interleaved first and choices last, honoured by the real NuSMV (`-i`), and the same
-verdicts (liveness holds here; tests/drone/test_drone_check.py finds the confirmed
-lasso without the loop monitor, now with the order)."""
+verdicts: random models with an order against the interpreter here, the drone's
+verdicts and confirmed lassos in tests/drone/test_drone_check.py (which now run with it)."""
 from __future__ import annotations
 
-import json
+import functools
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -28,14 +27,12 @@ def test_bit_names_follow_nusmv():
     assert bits("one", IntT(3, 3)) == []
 
 
-def test_drone_order_interleaves_compared_variables_then_their_choices():
+def test_drone_order_interleaves_compared_variables_and_puts_choices_last():
     order = variable_order(api.lower(str(DRONE), gf_as_ctl=True).ts)
-    ch = [f"ch_new_goal_goal_{v}_{i}.{b}" for v, i in (("x", 1), ("y", 2)) for b in (3, 2, 1, 0)]
     assert order[:8] == ["x.3", "goal_x.3", "x.2", "goal_x.2", "x.1", "goal_x.1", "x.0", "goal_x.0"]
-    assert order[8:12] == ch[:4]  # goal_x's next value is this choice when a new goal is drawn
-    assert order[12:20] == ["y.3", "goal_y.3", "y.2", "goal_y.2", "y.1", "goal_y.1", "y.0", "goal_y.0"]
-    assert order[20:24] == ch[4:]
-    assert order.index("mon_loop.q.2") > order.index("move_s1.2") > 24
+    assert order[8:16] == ["y.3", "goal_y.3", "y.2", "goal_y.2", "y.1", "goal_y.1", "y.0", "goal_y.0"]
+    assert order.index("mon_loop.q.2") > order.index("move_s1.2") > 15
+    assert order[-8:] == [f"ch_new_goal_goal_{v}_{i}.{b}" for v, i in (("x", 1), ("y", 2)) for b in (3, 2, 1, 0)]
 
 
 def test_no_order_without_comparisons():
@@ -55,17 +52,33 @@ def test_nusmv_uses_the_order(nusmv, tmp_path):
     assert got[:16] == variable_order(lowered.ts)[:16]
 
 
+@functools.lru_cache(maxsize=1)
+def _ordered_seeds(limit: int = 400) -> tuple[int, ...]:
+    """Seeds of tests/randmodels.py whose models get an order file (state variables
+    compared for equality; about 2 % of them)."""
+    from btm_verify.ir.lower import lower
+    from randmodels import random_case
+
+    cases = ((s, random_case(s)) for s in range(limit))
+    return tuple(s for s, c in cases if order_text(lower(c.model, c.monitors("dfa"))) is not None)
+
+
 @pytest.mark.engine
-@pytest.mark.parametrize("without,verdict", [((), "holds")])  # without loop: tests/drone (a lasso)
-def test_liveness_verdicts_with_the_order(nusmv, tmp_path, without, verdict):
-    out = tmp_path / "r.json"
-    cmd = [sys.executable, "-m", "btm_verify.cli", "check", str(DRONE), "--spec", "liveness", "-q",
-           "--json", str(out), "--engine", "nusmv", "--timeout", "300"]
-    for w in without:
-        cmd += ["--without-monitor", w]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
-    assert proc.returncode == (0 if verdict == "holds" else 1), proc.stderr
-    res = {r["spec"]: r for r in json.loads(out.read_text())["results"]}["liveness"]
-    assert res["verdict"] == verdict
-    if verdict == "violated":
-        assert res["trace"]["confirmed"] is True and res["trace"]["loop_start"] is not None
+@pytest.mark.parametrize("encoding", ["dfa", "subset"])
+def test_random_models_with_an_order_agree_with_the_interpreter(encoding, nusmv, tmp_path):
+    """NuSMV started with the order (`m.ord` next to `m.smv`) = the interpreter's search,
+    for invariants and G F p (as AG AF p), every counterexample confirmed."""
+    from btm_verify.ir.lower import lower
+    from differential_support import assert_nusmv_agrees_with_interpreter
+    from randmodels import random_case
+
+    seeds = _ordered_seeds()
+    assert len(seeds) >= 5, seeds
+    for seed in seeds:
+        case = random_case(seed)
+        model, monitors = case.model, case.monitors(encoding)
+        work = tmp_path / f"s{seed}"
+        work.mkdir()
+        (work / "m.ord").write_text(order_text(lower(model, monitors)))
+        assert nusmv.order_argv(work / "m.smv") == ["-i", str(work / "m.ord")]
+        assert_nusmv_agrees_with_interpreter(model, monitors, nusmv, work, f"seed {seed} ({encoding}, ordered)")

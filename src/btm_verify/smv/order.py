@@ -5,25 +5,24 @@ NuSMV names the bits of a variable with n values ``v.(k-1)`` … ``v.0``, k = ce
 
 1. *comparator groups*: state variables compared for equality with each other
    (``x = goal_x``) form one group whose bits are interleaved, most significant
-   first, the classic order for a comparator; groups in declaration order; after
-   each group the choices that become a member's next value (``goal_x`` takes
-   ``ch_goal_x`` when a new goal is drawn), their bits not interleaved;
+   first, the classic order for a comparator; groups in declaration order;
 2. the pinned shared sub-expressions (AuxVar: a VAR fixed by an INVAR);
 3. the state of monitor module instances (``mon_loop.q``);
-4. the other choices (free in every state), last.
+4. the choices (free in every state), last.
 
 Names the model does not declare (a folded choice) are ignored by NuSMV and
 variables not listed are placed after the others, so the order never changes a
 verdict, only BDD sizes. `variable_order` returns None when no two state
 variables are compared for equality (NuSMV's own heuristic order stays), and for
 models with an explicit declaration order (`ts.var_blocks`, BT.CPP trees).
-Measured on the drone (docs/engines-abc.md, Liveness): the choices after their
-group keep the sparse grids as fast as NuSMV's own order while the dense ones
-get 2-3x faster; interleaving the choices too was slower on both.
+Measured on the drone (docs/engines-abc.md, Liveness): dense AG AF liveness and
+safety 2-3x cheaper in CPU than NuSMV's own order; choices placed right after
+the group they feed were 2-3x slower on dense liveness, interleaved with it
+slower still (sparse safety: 1.5x slower than NuSMV's own order).
 """
 from __future__ import annotations
 
-from ..ir.ts import BoolT, Case, EnumT, Expr, IntT, Ite, Op, Ref, TransitionSystem
+from ..ir.ts import BoolT, EnumT, Expr, IntT, Op, Ref, TransitionSystem
 
 
 def bits(name: str, typ) -> list[str]:
@@ -60,25 +59,6 @@ def _equalities(e: Expr, names: set, out: list) -> None:
                         stack.extend(u for u in w if isinstance(u, Expr))
 
 
-def _fed_choices(e: Expr, defines: dict, choices: set, out: list, depth: int = 0) -> None:
-    """Choices that can be `e`'s value: through definitions and the value arms of
-    if-then-else and case (never their conditions)."""
-    if depth > 50:
-        return
-    if isinstance(e, Ref):
-        if e.name in choices and e.name not in out:
-            out.append(e.name)
-        elif e.name in defines:
-            _fed_choices(defines[e.name], defines, choices, out, depth + 1)
-    elif isinstance(e, Ite):
-        _fed_choices(e.then, defines, choices, out, depth + 1)
-        _fed_choices(e.other, defines, choices, out, depth + 1)
-    elif isinstance(e, Case):
-        for _, v in e.arms:
-            _fed_choices(v, defines, choices, out, depth + 1)
-        _fed_choices(e.default, defines, choices, out, depth + 1)
-
-
 def _interleave(lists: list[list[str]]) -> list[str]:
     out = []
     for i in range(max((len(x) for x in lists), default=0)):
@@ -110,9 +90,7 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
 
     for a, b in pairs:
         parent[root(a)] = root(b)
-    defines = {d.name: d.expr for d in ts.defines}
-    choice_types = {c.name: c.type for c in ts.choices}
-    order, done, placed = [], set(), set()
+    order, done = [], set()
     for v in ts.state_vars:  # declaration order; a group where its first member is declared
         r = root(v.name)
         if r in done:
@@ -120,13 +98,6 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
         done.add(r)
         members = [w for w in ts.state_vars if root(w.name) == r]
         order += _interleave([bits(w.name, w.type) for w in members])
-        fed: list = []
-        for w in members:
-            if w.next is not None:
-                _fed_choices(w.next, defines, set(choice_types) - placed, fed)
-        for c in fed:
-            placed.add(c)
-            order += bits(c, choice_types[c])
     for a in ts.aux_vars:
         order += bits(a.name, a.type)
     mods = {m.name: m for m in ts.modules}
@@ -134,8 +105,7 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
         for mv in mods[inst.module].vars if inst.module in mods else ():
             order += bits(f"{inst.name}.{mv.name}", mv.type)
     for c in ts.choices:
-        if c.name not in placed:
-            order += bits(c.name, c.type)
+        order += bits(c.name, c.type)
     return order
 
 
