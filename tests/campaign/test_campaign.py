@@ -184,6 +184,33 @@ without_monitor = ["none", "each"]
     assert {k: j["verdict"] for k, j in again.items()} == expected
 
 
+def test_plan_engines_are_chosen_as_check_chooses_them(nusmv, tmp_path, capsys):
+    """engines = ["abc"] / ["portfolio"] in a plan are `check --engine abc/portfolio`:
+    the same verdicts, the engine named in the method, and the spec's own result
+    although the drone's lemma is checked before it."""
+    plan = write_plan(tmp_path / "plan.toml", f"""
+models = ["{MODELS}/drone_10x10_sparse.bt"]
+specs = ["safety", "liveness"]
+without_monitor = ["none", "each"]
+[spec.safety]
+engines = ["abc"]
+[spec.liveness]
+engines = ["portfolio"]
+""")
+    main(["matrix", str(plan), "--serial", "--no-cache", "--json", str(tmp_path / "r.json")])
+    got = jobs_of(tmp_path / "r.json")
+    assert len(got) == 6 and all(j["cpu"] > 0 for j in got.values())
+    for (model, spec, without), job in got.items():
+        argv = ["check", str(MODELS / f"{model}.bt"), "--spec", spec, "-q", "--json", str(tmp_path / "c.json"),
+                "--engine", "abc" if spec == "safety" else "portfolio"]
+        main(argv + [a for m in without for a in ("--without-monitor", m)])
+        want = next(r for r in json.loads((tmp_path / "c.json").read_text())["results"] if r["spec"] == spec)
+        assert job["verdict"] == want["verdict"], (spec, without)
+        assert job["kind"] != "lemma" and job["engine"].startswith("abc" if spec == "safety" else "portfolio")
+    assert got[("drone_10x10_sparse", "liveness", ("loop",))]["verdict"] == "violated"
+    assert got[("drone_10x10_sparse", "safety", ())]["verdict"] == "holds"
+    capsys.readouterr()
+
 # --- cache and timeouts (serial: the cache logic is the same for every executor) -----------------
 
 @pytest.fixture
