@@ -185,9 +185,9 @@ FALSE = Const(False)
 def and_(*args: Expr) -> Expr:
     out = []
     for a in args:
-        if a == TRUE:
-            continue
-        if a == FALSE:
+        if a.__class__ is Const and a.value.__class__ is bool:  # a == TRUE / FALSE, without __eq__ calls
+            if a.value:
+                continue
             return FALSE
         if isinstance(a, Op) and a.op == "and":
             for x in a.args:
@@ -204,9 +204,9 @@ def and_(*args: Expr) -> Expr:
 def or_(*args: Expr) -> Expr:
     out = []
     for a in args:
-        if a == FALSE:
-            continue
-        if a == TRUE:
+        if a.__class__ is Const and a.value.__class__ is bool:  # a == FALSE / TRUE, without __eq__ calls
+            if not a.value:
+                continue
             return TRUE
         if isinstance(a, Op) and a.op == "or":
             for x in a.args:
