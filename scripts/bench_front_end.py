@@ -1,15 +1,21 @@
 #!/usr/bin/env python3
-"""Front-end benchmark (issue 12): load + check, monitors, lowering and .smv
-emission of the committed drone models, each phase timed separately.
+"""Front-end benchmark (issue 12): load + check, monitors, lowering, .smv
+emission and AIGER bit-blasting of the committed drone models, each phase
+timed separately.
 
     python scripts/bench_front_end.py                      # dense 30x30, 40x40, 50x50
     python scripts/bench_front_end.py --only 50 --family sparse --repeat 3
+    python scripts/bench_front_end.py --models /tmp/old-models --only 50   # other model files
 
 Each model runs in a fresh process (so one model's caches do not help the
 next) and the best of --repeat runs is kept. Reported per phase: CPU seconds
 of the process (time.process_time: less sensitive to other jobs on a shared
-machine than wall time, which is reported for the whole run) and the .smv
-size. Writes bench_results/front_end.csv.
+machine than wall time, which is reported for the whole run), the .smv size,
+and the machine's 1-minute load average at the end of the run. `aiger` is the
+bit-blasting of the IR (aiger/blast.py) plus writing the .aig of the `safety`
+spec; `total` is load_check + monitors + lower + render (the front end of
+`check` with NuSMV), `aiger` comes on top for ABC. Writes
+bench_results/front_end.csv.
 """
 from __future__ import annotations
 
@@ -28,18 +34,26 @@ from btm_verify.dsl import load
 from btm_verify.monitors.build import build_monitor
 from btm_verify.ir.lower import lower
 from btm_verify.smv.emit import render
+from btm_verify.aiger.problem import AigerProblem
+import os, tempfile
 w0 = time.perf_counter()
 c = [time.process_time()]
 m = load(sys.argv[1]); c.append(time.process_time())
 mons = {n: build_monitor(m.monitors[n]) for n in m.monitors}; c.append(time.process_time())
 ts = lower(m, mons); c.append(time.process_time())
 text = render(ts); c.append(time.process_time())
+wall = time.perf_counter() - w0
+problem = AigerProblem(ts)
+spec = "safety" if problem.supports("safety") else next(s for s in problem.specs if problem.supports(s))
+with tempfile.TemporaryDirectory() as tmp:
+    problem.write(spec, os.path.join(tmp, "p.aig"))
+c.append(time.process_time())
 print(json.dumps({"load_check": c[1] - c[0], "monitors": c[2] - c[1], "lower": c[3] - c[2],
-                  "render": c[4] - c[3], "total": c[4] - c[0], "wall": time.perf_counter() - w0,
-                  "smv_bytes": len(text)}))
+                  "render": c[4] - c[3], "total": c[4] - c[0], "aiger": c[5] - c[4], "wall": wall,
+                  "smv_bytes": len(text), "load": os.getloadavg()[0]}))
 """
 
-PHASES = ("load_check", "monitors", "lower", "render", "total", "wall")
+PHASES = ("load_check", "monitors", "lower", "render", "total", "aiger", "wall", "load")
 
 
 def run_one(model: Path) -> dict:
@@ -54,11 +68,12 @@ def main() -> None:
     ap.add_argument("--only", type=int, action="append", help="grid size N (repeatable)")
     ap.add_argument("--family", default="dense", choices=("dense", "sparse"))
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--models", type=Path, default=ROOT / "models", help="folder of the drone_NxN_FAMILY.bt files")
     args = ap.parse_args()
     sizes = args.only or [30, 40, 50]
     rows = []
     for n in sizes:
-        model = ROOT / "models" / f"drone_{n}x{n}_{args.family}.bt"
+        model = args.models.resolve() / f"drone_{n}x{n}_{args.family}.bt"
         runs = [run_one(model) for _ in range(max(1, args.repeat))]
         best = min(runs, key=lambda r: r["total"])
         rows.append({"model": model.name, **{k: round(best[k], 2) for k in PHASES}, "smv_bytes": best["smv_bytes"]})
@@ -70,7 +85,7 @@ def main() -> None:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    print(f"wrote {out / 'front_end.csv'} (CPU seconds per phase; wall = whole run)")
+    print(f"wrote {out / 'front_end.csv'} (CPU seconds per phase; wall = load through render)")
 
 
 if __name__ == "__main__":
