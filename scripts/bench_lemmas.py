@@ -66,7 +66,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", type=int, action="append", metavar="N", help="dense N x N grids (default 30, 40, 50)")
     ap.add_argument("--cpu", type=int, default=300, help="CPU cap per ABC run in seconds (default 300)")
-    ap.add_argument("--pdr-cpu", type=int, default=200, help="CPU cap for pdr on safety without the lemma")
+    ap.add_argument("--pdr-cpu", type=int, default=200,
+                    help="CPU cap for pdr on safety without the lemma (0: skip that run)")
     ap.add_argument("--out", type=Path, default=ROOT / "bench_results", help="folder of lemmas_levers.csv")
     args = ap.parse_args(argv)
     rows = []
@@ -77,6 +78,8 @@ def main(argv=None) -> int:
                 # pdr on the lemma is pdr on safety: drone_free is the same condition, the same circuit
                 for commands in (KIND,) if what.startswith("drone_free") else (KIND, PDR):
                     cap = args.pdr_cpu if (what.startswith("safety, no") and commands == PDR) else args.cpu
+                    if cap == 0:  # --pdr-cpu 0: skip pdr on safety alone (minutes on a loaded machine)
+                        continue
                     r = run_abc(aig, commands, cap)
                     rows.append({"grid": f"dense {n}x{n}", "property": what, "commands": commands, **r})
                     print(f"| {rows[-1]['grid']} | {what} | `{commands}` | {r['verdict']} | {r['cpu_s']} | "

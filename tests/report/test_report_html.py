@@ -166,8 +166,9 @@ def test_drone_counterexample_statuses_changes_and_grid_match_the_json(browser, 
     # the spec links to where it is written: the shared spec file the model imports
     safety = load(bt).specs["safety"].loc
     assert safety.file.endswith("specs/drone.spec")
-    assert browser.execute_script("return document.querySelector('#specs a.spec-name').getAttribute('href')") == \
-        f"{Path(safety.file).resolve().as_uri()}#L{safety.line}"
+    assert browser.execute_script("return [...document.querySelectorAll('#specs a.spec-name')]"
+                                  ".find(a => a.textContent.trim() == 'safety').getAttribute('href')") == \
+        f"{Path(safety.file).resolve().as_uri()}#L{safety.line}"  # (the lemma drone_free comes first)
 
 
 def test_lasso_loop_is_marked_wraps_and_plays(browser, tmp_path):

@@ -70,15 +70,15 @@ def test_an_engine_timeout_is_an_error_and_earlier_results_stay(tmp_path):
                "--without-monitor", "loop", "--timeout", "5", "--junit", str(out), "--html", str(page)])
     assert rc == 2
     suite, by_name = cases(out)
-    assert list(by_name) == ["safety", "liveness_ctl"]
-    assert by_name["safety"].is_passed
+    assert list(by_name) == ["drone_free", "safety", "liveness_ctl"]  # the model's lemma first
+    assert by_name["drone_free"].is_passed and by_name["safety"].is_passed
     (error,) = by_name["liveness_ctl"].result
     assert isinstance(error, Error) and error.type == "timeout"  # per-spec timeouts: the run went on
     assert "timeout" in error.message and "5 s" in error.message
     assert suite.errors == 1 and suite.failures == 0
     # the HTML page lists the spec the engine did not answer as a timeout
     data = json.loads(re.search(r'id="report-data">(.*?)</script>', page.read_text(), re.S).group(1))
-    assert [(r["spec"], r["verdict"]) for r in data["results"]] == [("safety", "holds"),
+    assert [(r["spec"], r["verdict"]) for r in data["results"]] == [("drone_free", "holds"), ("safety", "holds"),
                                                                    ("liveness_ctl", "timeout")]
     assert data["not_checked"] == []
 

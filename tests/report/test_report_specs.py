@@ -37,8 +37,10 @@ def test_every_drone_model_imports_the_shared_specs():
         assert 'import specs "../specs/drone.spec"' in text
         assert not re.search(r"^spec ", text, re.M), f"{path.name} carries its own copy of a spec"
     model = load(ROOT / "models" / "drone_10x10.bt")
-    assert list(model.specs) == ["safety", "liveness", "liveness_ctl"]
-    for spec in model.specs.values():
+    assert list(model.specs) == ["safety", "liveness", "liveness_ctl", "drone_free"]
+    lemma = model.specs["drone_free"]  # the generator's lemma is the model's own (scripts/gen_drone.py)
+    assert lemma.lemma and Path(lemma.loc.file).resolve() == (ROOT / "models" / "drone_10x10.bt").resolve()
+    for spec in (s for s in model.specs.values() if not s.lemma):
         assert Path(spec.loc.file).resolve() == DRONE_SPECS
         assert DRONE_SPECS.read_text().splitlines()[spec.loc.line - 1].startswith(f"spec {spec.name}")
 
