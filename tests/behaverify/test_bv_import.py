@@ -208,16 +208,17 @@ def test_choice_that_only_picks_a_next_value_is_not_state(behaverify, tmp_path):
 def test_delayed_environment_write_read_later_is_a_located_error(behaverify, tmp_path):
     base = (FIXTURES / "rover.tree").read_text()
     tree = tmp_path / "late_read.tree"
-    tree.write_text(base.replace("environment_checks {}", "environment_checks {\n    environment_check { "
-                                 "moved arguments {} read_variables {} condition {(gt, x, 0)} }\n}")
-                    .replace("children { short {} ahead {} }", "children { short {} ahead {} moved {} }"))
+    text = (base.replace("environment_checks {}", "environment_checks {\n    environment_check { "
+                         "moved arguments {} read_variables {} condition {(gt, x, 0)} }\n}")
+            .replace("children { short {} ahead {} }", "children { short {} ahead {} moved {} }"))
+    tree.write_text(text)
     from btm_verify.behaverify import import_text
 
     with pytest.raises(BtmError) as e:
         import_text(tree)
     line = e.value.one_line()
     assert "a delayed write_environment of 'x'" in line and "'moved'" in line
-    assert int(line.split(":")[1]) == next(i for i, ln in enumerate(base.splitlines(), 1)
+    assert int(line.split(":")[1]) == next(i for i, ln in enumerate(text.splitlines(), 1)
                                            if "add, x, 1" in ln)
 
 
