@@ -270,6 +270,17 @@ def test_cache_reruns_only_what_changed(nusmv, small_models, tmp_path, capsys, m
     capsys.readouterr()
 
 
+def test_cache_keeps_verdicts_and_bounded_unknowns_only(tmp_path):
+    from btm_verify.campaign.cache import Cache
+    from btm_verify.campaign.results import JobResult
+
+    cache = Cache(tmp_path)
+    cases = [("holds", None), ("violated", None), ("unknown", 20), ("unknown", None), ("timeout", None), ("error", None)]
+    for i, (verdict, bound) in enumerate(cases):
+        cache.put(JobResult(index=i, key=f"k{i}", verdict=verdict, bound=bound))
+    # an unknown without a bound is a time budget running out (the portfolio's ABC side): rerun it
+    assert [cache.get(f"k{i}") is not None for i in range(len(cases))] == [True, True, True, False, False, False]
+
 def test_a_job_over_its_timeout_is_reported_as_timeout_exit_2(nusmv, tmp_path, capsys):
     plan = write_plan(tmp_path / "plan.toml", f"""
 models = ["{MODELS}/drone_10x10_dense.bt"]

@@ -13,7 +13,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from .results import CACHEABLE, JobResult
+from .results import CACHEABLE, JobResult, cacheable
 
 
 def default_dir() -> Path:
@@ -43,7 +43,7 @@ class Cache:
 
     def put(self, result: JobResult) -> None:
         """Store `result` if it is a verdict; an unwritable cache is not an error."""
-        if self.root is None or result.verdict not in CACHEABLE:
+        if self.root is None or not cacheable(result):
             return
         path = self._path(result.key)
         data = result.to_dict()

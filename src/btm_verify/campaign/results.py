@@ -1,15 +1,22 @@
 """What a job hands back: plain, picklable, JSON-able data (no engine objects).
 
 verdict: 'holds' | 'violated' | 'unknown' (a bounded method found no
-counterexample up to `bound`) | 'timeout' (an engine step hit the job's
-timeout) | 'error' (bad input, engine fault, or a worker lost too often).
-Only 'holds', 'violated' and 'unknown' are cached.
+counterexample up to `bound`, or an engine gave up within a time budget) |
+'timeout' (an engine step hit the job's timeout) | 'error' (bad input, engine
+fault, or a worker lost too often).
+Only 'holds', 'violated' and the 'unknown' of a BMC bound are cached.
 """
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
 CACHEABLE = ("holds", "violated", "unknown")
+
+
+def cacheable(result) -> bool:
+    """A verdict that a rerun would give again: holds, violated, or unknown up to a
+    BMC bound (not the unknown of a time budget, e.g. the portfolio's ABC side)."""
+    return result.verdict in ("holds", "violated") or (result.verdict == "unknown" and result.bound is not None)
 #: the verdict order of the exit code: any violated -> 1, else any of these -> 2, else 0
 FAULTS = ("unknown", "timeout", "error")
 
