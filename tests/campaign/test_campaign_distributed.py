@@ -99,15 +99,18 @@ def cluster(tmp_path_factory):
     finally:
         leftovers = [e.pid for p in started if p.poll() is None
                      for e in engines_under(psutil.Process(p.pid), batch_only=False)]
-        for p in reversed(started):
-            if p.poll() is None:
-                p.terminate()
-        for p in reversed(started):
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                end([p.pid])
-                p.wait(timeout=5)
+        # the workers first, while their scheduler still answers (a worker whose
+        # scheduler is gone waits for it before closing), then the scheduler
+        for group in (started[1:], started[:1]):
+            for p in group:
+                if p.poll() is None:
+                    p.terminate()
+            for p in group:
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    end([p.pid])
+                    p.wait(timeout=5)
         end(leftovers)
 
 
