@@ -163,7 +163,8 @@ without_monitor = ["none", "each"]
         argv += [a for s in specs for a in ("--spec", s)]
         main(argv)
         for r in json.loads(one.read_text())["results"]:
-            expected[(model, r["spec"], without)] = r["verdict"]
+            if r["spec"] in specs:  # not the lemmas `check` reports first
+                expected[(model, r["spec"], without)] = r["verdict"]
     capsys.readouterr()
     assert {k: j["verdict"] for k, j in got.items()} == expected
     assert {"holds", "violated"} <= set(expected.values())
