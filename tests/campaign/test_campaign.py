@@ -300,6 +300,17 @@ timeout = 0.3
     assert code == 2 and "1 timeout" in out.out
 
 
+def test_matrix_timeout_option_overrides_the_plans_timeouts(nusmv, tmp_path, capsys):
+    plan = write_plan(tmp_path / "plan.toml", f"""
+models = ["{MODELS}/drone_10x10_dense.bt"]
+specs = ["liveness"]
+timeout = 3600
+""")
+    code = main(["matrix", str(plan), "--serial", "--no-cache", "--timeout", "0.3", "--json", str(tmp_path / "r.json")])
+    job = jobs_of(tmp_path / "r.json")[("drone_10x10_dense", "liveness", ())]
+    assert code == 2 and job["verdict"] == "timeout" and "0.3 s" in job["message"]
+    capsys.readouterr()
+
 def test_check_short_form_runs_each_monitor_removed(nusmv, tmp_path, capsys):
     report = tmp_path / "c.json"
     code = main(["check", str(EXAMPLES / "never_claim.bt"), str(EXAMPLES / "counter.bt"),
