@@ -397,6 +397,52 @@ class Measured:
         return self.proc.returncode, wall, round(cpu, 2), round(rss, 1)
 
 
+@dataclass
+class MarkedRun:
+    """What `run_marked` saw: output lines (markers removed), the time each marker
+    was read, whether ``done`` came within the timeout, and the process's CPU / RSS."""
+
+    lines: list[str]
+    marks: dict[str, float]
+    finished: bool
+    cpu: float
+    rss: float
+    t0: float
+    t_end: float
+
+
+def run_marked(argv: list[str], cwd: Path, timeout: float, **popen) -> MarkedRun:
+    """Run `argv` (a NuSMV `-source` script that echoes ``MARK tag`` between its steps)
+    until it echoes ``MARK done`` or `timeout` passes, then kill it: the verdict is read,
+    no need to wait for NuSMV's cleanup."""
+    m = Measured(argv, cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, **popen)
+    marks: dict[str, float] = {}
+    lines: list[str] = []
+    done = threading.Event()
+
+    def reader():
+        for raw in iter(m.proc.stdout.readline, b""):
+            ln = raw.decode("utf-8", "replace").rstrip("\r\n")
+            if MARK in ln:
+                tag = ln.split(MARK, 1)[1].strip()
+                marks[tag] = time.monotonic()
+                if tag == "done":
+                    break
+            else:
+                lines.append(ln)
+        done.set()
+
+    th = threading.Thread(target=reader, daemon=True)
+    th.start()
+    finished = done.wait(timeout)
+    t_end = time.monotonic()
+    m.kill()
+    _, _, cpu, rss = m.finish()
+    th.join(timeout=5)
+    m.proc.stdout.close()
+    return MarkedRun(lines, marks, finished, cpu, rss, m.t0, t_end)
+
+
 def run_nusmv(nusmv: Path, smv: Path, spec: str, prop: str | None, timeout: float) -> Run:
     """One NuSMV process: go, then one check; wall/CPU/peak RSS of that process."""
     with tempfile.TemporaryDirectory(prefix="bench-bv-") as tmpdir:
@@ -408,34 +454,10 @@ def run_nusmv(nusmv: Path, smv: Path, spec: str, prop: str | None, timeout: floa
         argv = [str(nusmv), "-source", str(script), str(smv)]
         if shutil.which("stdbuf"):
             argv = [shutil.which("stdbuf"), "-oL", "-eL"] + argv
-        m = Measured(argv, tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                     env=dict(os.environ, TERM="dumb"))
-        marks: dict[str, float] = {}
-        lines: list[str] = []
-        done = threading.Event()
-
-        def reader():
-            for raw in iter(m.proc.stdout.readline, b""):
-                ln = raw.decode("utf-8", "replace").rstrip("\r\n")
-                if MARK in ln:
-                    tag = ln.split(MARK, 1)[1].strip()
-                    marks[tag] = time.monotonic()
-                    if tag == "done":
-                        break
-                else:
-                    lines.append(ln)
-            done.set()
-
-        th = threading.Thread(target=reader, daemon=True)
-        th.start()
-        finished = done.wait(timeout)
-        t_end = time.monotonic()
-        m.kill()  # the verdict is read (or time is up): no need to wait for NuSMV's cleanup
-        _, _, cpu, rss = m.finish()
-        th.join(timeout=5)
-        m.proc.stdout.close()
+        run = run_marked(argv, tmp, timeout, env=dict(os.environ, TERM="dumb"))
+    lines, marks, finished, cpu, rss = run.lines, run.marks, run.finished, run.cpu, run.rss
+    t0, t_end = run.t0, run.t_end
     r = Run(cpu_s=cpu, rss_mb=rss)
-    t0 = m.t0
     if "build" in marks and "check" in marks:
         r.build_s = round(marks["check"] - marks["build"], 2)
     if not finished:

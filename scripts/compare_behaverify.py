@@ -27,15 +27,12 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import os
 import re
 import resource
 import shutil
 import subprocess
 import sys
 import tempfile
-import threading
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -85,27 +82,9 @@ def nusmv_check(nusmv: Path, smv: Path, kind: str, name: str, timeout: float, me
         script = tmp / "check.cmd"
         script.write_text("\n".join(["set on_failure_script_quits 1", "go", f"echo {bench.MARK} check",
                                      f"{COMMAND[kind]} -P {name}", f"echo {bench.MARK} done", "quit", ""]))
-        m = bench.Measured([str(nusmv), "-source", str(script), str(smv)], tmp, stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, preexec_fn=limit(mem_mb))
-        lines, marks, done = [], {}, threading.Event()
-
-        def reader():
-            for raw in iter(m.proc.stdout.readline, b""):
-                ln = raw.decode("utf-8", "replace").rstrip()
-                if bench.MARK in ln:
-                    marks[ln.split(bench.MARK, 1)[1].strip()] = time.monotonic()
-                    if "done" in marks:
-                        break
-                else:
-                    lines.append(ln)
-            done.set()
-        th = threading.Thread(target=reader, daemon=True)
-        th.start()
-        finished = done.wait(timeout)
-        m.kill()
-        _rc, _wall, cpu, _rss = m.finish()
-        th.join(timeout=5)
-        m.proc.stdout.close()
+        run = bench.run_marked([str(nusmv), "-source", str(script), str(smv)], tmp, timeout,
+                               preexec_fn=limit(mem_mb))
+    lines, marks, finished, cpu = run.lines, run.marks, run.finished, run.cpu
     found = [ln for ln in lines if re.match(r"-- (specification|invariant) .* is (true|false)$", ln)]
     if not finished:
         verdict = "timeout"

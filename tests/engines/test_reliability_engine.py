@@ -61,16 +61,22 @@ def _running(needle: str) -> list[int]:
     return out
 
 
-def _alive(pids) -> list[int]:
-    alive = []
-    for pid in pids:
-        try:
-            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-        except (OSError, IndexError):
-            continue
-        if state != "Z":
-            alive.append(pid)
-    return alive
+def _alive(pids, grace: float = 2.0) -> list[int]:
+    """The pids still running (not gone, not zombies) after up to `grace` seconds: a
+    SIGKILLed process needs a moment to die on a loaded machine."""
+    pids, deadline = list(pids), time.monotonic() + grace
+    while True:
+        alive = []
+        for pid in pids:
+            try:
+                state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+            except (OSError, IndexError):
+                continue
+            if state != "Z":
+                alive.append(pid)
+        if not alive or time.monotonic() > deadline:
+            return alive
+        time.sleep(0.05)
 
 
 def _ours(tmp: Path) -> list[str]:
