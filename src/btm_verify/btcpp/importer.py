@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..errors import BtmError, Location
 from .leaves import LeavesFile, read_leaves, renamed
-from .library import Library, load_library
+from .library import load_library
 from .names import Names, sanitize
 from .spec_interface import NAMES as INTERFACE_NAMES
 from .spec_interface import interface_defines

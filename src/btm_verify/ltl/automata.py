@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 
 from .boolean import covered, simplify
 from .buchi import Buchi
-from .guards import Cube
 
 
 @dataclass

@@ -25,7 +25,7 @@ automaton).
 """
 from __future__ import annotations
 
-from lark import Lark, Transformer, Token, exceptions as lark_exc
+from lark import Lark, Transformer, exceptions as lark_exc
 
 from ..errors import BtmError, Location
 from .boolean import guard_text, simplify

@@ -5,7 +5,7 @@ from .. import ast_nodes as P
 from .. import model as m
 from ..limits import MAX_DOMAIN, check_int, check_size
 from ..valueset import Span, ValueSet
-from .common import CONST_CTX, Ctx, _err, _kind, _tname, _value_type, type_column, value_column
+from .common import Ctx, _err, _kind, _tname, _value_type, type_column, value_column
 
 
 # a set's elements are constants (`x := any {y, z}` is a choice among expressions: choose_exprs.py)
