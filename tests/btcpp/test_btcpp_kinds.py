@@ -118,6 +118,17 @@ def nav2_cases():
     out.append(("recovery_succeeding_at_once_retries_main_next_tick", case(13, rn, sm, sr),
                 {(0, "n3_rn"): R, (0, "n3_rec"): S, (1, "n3_main"): F, (1, "n3_rn"): F, (1, "n3_rec"): None},
                 NAV + "control/recovery_node.cpp:42 (BT.CPP loops in the same tick; here: next tick)", False))
+    main, sm = leaf("n7_main", F)
+    once, so = leaf("n7_o", R, S)  # the recovery: R, S, then skipped (RunOnce), at t == 3 a leaf: S
+    late, sl = leaf("n7_late", S)
+    never, sn = leaf("n7_never", S)
+    rec = m.BtNode("n7_rec", "n7_rec", "Switch2", (late, never, bt("n7_once", "RunOnce", [once], then_skip=True)),
+                   (("case_1", 3), ("case_2", TICKS)), m.Var("t", m.IntType(0, TICKS)))
+    rn = bt("n7_rn", "RecoveryNode", [main, rec], number_of_retries=2)
+    out.append(("recovery_skipped_keeps_retry_count", case(17, rn, sm, so, sl, sn),
+                {(1, "n7_rn"): R, (2, "n7_rec"): K, (2, "n7_rn"): F, (3, "n7_rec"): S, (3, "n7_rn"): R,
+                 (4, "n7_main"): F, (4, "n7_rn"): F, (4, "n7_rec"): None},
+                NAV + "control/recovery_node.cpp:75 (SKIPPED: index reset, no halt(): retry_count_ kept)", False))
     kids, scripts = [], []
     for i, sc in enumerate([(F,), (S,), (S,)]):
         x, s = leaf(f"n4_{i}", *sc)

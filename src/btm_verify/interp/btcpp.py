@@ -56,7 +56,7 @@ def default(n: m.BtNode):
     if b == "Timeout" or b in GATES_RUNNING or b == "SingleTrigger":
         return False
     if b == "RecoveryNode":
-        return (0, 0)
+        return (0, 0, False)  # (child index, retry count, count kept while idle)
     if b == "RoundRobin":
         return (0, 0, False)
     return None
@@ -82,7 +82,8 @@ def domain(n: m.BtNode) -> tuple:
     if b == "RunOnce":
         return ("pending", S, F)
     if b == "RecoveryNode":
-        return tuple((i, r) for i in (0, 1) for r in range(n.port("number_of_retries") + 1))
+        rs = range(n.port("number_of_retries") + 1)
+        return tuple((i, r, False) for i in (0, 1) for r in rs) + tuple((0, r, True) for r in rs if r)
     if b == "RoundRobin":
         return tuple((i, f, r) for i in range(k) for f in range(k + 1) for r in (False, True))
     return (False, True)
@@ -101,8 +102,10 @@ def not_ticked(n: m.BtNode, value):
     """n's memory after a tick that did not tick it: halted if it was running."""
     if n.bt == "RoundRobin":
         return default(n) if value[2] else value
+    if n.bt == "RecoveryNode":
+        return value if value[2] else default(n)  # a kept count survives: BT.CPP halts running nodes only
     if n.bt in ("Sequence", "Fallback", "IfThenElse", "PipelineSequence", "Repeat", "RetryUntilSuccessful",
-                "Parallel", "ParallelAll", "Delay", "Timeout", "RecoveryNode") or n.bt in GATES_RUNNING \
+                "Parallel", "ParallelAll", "Delay", "Timeout") or n.bt in GATES_RUNNING \
             or n.bt == "SingleTrigger":
         return default(n)  # their memory is the default whenever they are not running
     return halted(n, value)
@@ -379,17 +382,18 @@ def _pipeline(ip, n, t, mem):
 
 def _recovery(ip, n, t, mem):
     """RecoveryNode { main; recovery }: main fails → recovery; recovery
-    succeeds → retry main (up to number_of_retries)."""
-    idx, rc = mem[n.id]
+    succeeds → retry main (up to number_of_retries); a skipped recovery is
+    failure without halt(): the retry count is kept for the next run."""
+    idx, rc, _ = mem[n.id]
     limit = n.port("number_of_retries")
     main, rec = n.children
     if idx == 0:
         s = ip._node(main, t, mem)
         if s == R:
-            _set(t, n, (0, rc))
+            _set(t, n, (0, rc, False))
             return R
         if s != F or rc >= limit:
-            _set(t, n, (0, 0))
+            _set(t, n, default(n))
             return s
         return _recover(ip, n, t, mem, rc, main_ticked=True)
     return _recover(ip, n, t, mem, rc, main_ticked=False)
@@ -400,26 +404,29 @@ def _recover(ip, n, t, mem, rc, main_ticked):
     limit = n.port("number_of_retries")
     s = ip._node(rec, t, mem)
     if s == R:
-        _set(t, n, (1, rc))
+        _set(t, n, (1, rc, False))
         return R
-    if s in (F, K):
-        _set(t, n, (0, 0))
+    if s == K:  # recovery_node.cpp: index reset, haltChild(1), no halt(): retry_count_ kept
+        _set(t, n, (0, rc, rc > 0))
+        return F
+    if s == F:
+        _set(t, n, default(n))
         return F
     rc += 1  # the recovery succeeded: retry main
     if rc > limit:
-        _set(t, n, (0, 0))
+        _set(t, n, default(n))
         return F
     if main_ticked:  # BT.CPP ticks main again in this tick; here at the next one
-        _set(t, n, (0, rc))
+        _set(t, n, (0, rc, False))
         return R
     s = ip._node(main, t, mem)
     if s == R:
-        _set(t, n, (0, rc))
+        _set(t, n, (0, rc, False))
         return R
     if s != F or rc >= limit:
-        _set(t, n, (0, 0))
+        _set(t, n, default(n))
         return s
-    _set(t, n, (1, rc))  # BT.CPP ticks the recovery again in this tick; here at the next one
+    _set(t, n, (1, rc, False))  # BT.CPP ticks the recovery again in this tick; here at the next one
     return R
 
 
