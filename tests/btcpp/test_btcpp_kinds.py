@@ -287,3 +287,37 @@ def test_bit_blaster_cuts_an_aux_cycle_and_refuses_a_define_cycle():
         Blaster(TransitionSystem("t", state_vars=[v], defines=[Define("y", BOOL, and_(Ref("x"), Ref("v"))),
                                                                 Define("x", BOOL, Ref("y"))]))
     assert "cyclic definition" in e.value.one_line() and "\n" not in e.value.one_line()
+
+
+# --------------------------------------------------------------------------- PathLongerOnApproach leaves its child running
+
+PARKED = """
+model path_longer_parks
+action Ga { return success }
+action Gb { return running }
+tree PathLongerOnApproach P { Sequence Sq { Ga; Gb } }
+spec a_never_after_b = ltl G (active(Gb) -> X G not active(Ga))
+spec never_succeeds = invariant not success(P)
+"""
+
+
+def test_path_longer_on_approach_leaves_its_child_running():
+    """decorator/path_longer_on_approach.cpp:38: closed → SUCCESS, the child is not
+    halted; the Sequence resumes at Gb when P is ticked open again."""
+    from btm_verify.interp import Interpreter
+    model = loads(PARKED, "p.bt")
+    it = Interpreter(model, {})
+    state = next(iter(it.initial_states()))
+    got = []
+    for open_ in (True, False, False, True):
+        r = it.tick(state, {c: open_ for c in it.choice_domains()})
+        got.append((r.statuses["P"], r.statuses["Ga"], r.statuses["Gb"]))
+        state = r.next_state
+    assert got == [(R, S, R), (S, None, None), (S, None, None), (R, None, R)]
+
+
+@pytest.mark.engine
+def test_path_longer_on_approach_lowering_agrees(nusmv, tmp_path):
+    from differential_support import assert_nusmv_agrees_with_interpreter
+    model = loads(PARKED, "p.bt")
+    assert_nusmv_agrees_with_interpreter(model, {}, nusmv, tmp_path, "parked")

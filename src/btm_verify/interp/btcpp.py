@@ -55,6 +55,8 @@ def default(n: m.BtNode):
         return "pending"
     if b == "Timeout" or b in GATES_RUNNING or b == "SingleTrigger":
         return False
+    if b == "PathLongerOnApproach":
+        return 0  # 0 child idle, 1 child running (so is n), 2 child left running while n succeeded
     if b == "RecoveryNode":
         return (0, 0, False)  # (child index, retry count, count kept while idle)
     if b == "RoundRobin":
@@ -69,7 +71,7 @@ def domain(n: m.BtNode) -> tuple:
         return tuple(range(k))
     if b == "IfThenElse":
         return tuple(range(k))
-    if b == "Delay":
+    if b in ("Delay", "PathLongerOnApproach"):
         return (0, 1, 2)
     if b in ("Repeat", "RetryUntilSuccessful"):
         c = n.port("num_cycles" if b == "Repeat" else "num_attempts")
@@ -102,6 +104,8 @@ def not_ticked(n: m.BtNode, value):
     """n's memory after a tick that did not tick it: halted if it was running."""
     if n.bt == "RoundRobin":
         return default(n) if value[2] else value
+    if n.bt == "PathLongerOnApproach":
+        return value if value == 2 else default(n)  # a succeeded node is not halted: its child stays
     if n.bt == "RecoveryNode":
         return value if value[2] else default(n)  # a kept count survives: BT.CPP halts running nodes only
     if n.bt in ("Sequence", "Fallback", "IfThenElse", "PipelineSequence", "Repeat", "RetryUntilSuccessful",
@@ -352,14 +356,39 @@ def _gate(ip, n, t, mem):
     """Nav2 gates: a running child is always ticked; else the choice says
     whether the rate/distance/speed/goal condition lets it be ticked. Closed:
     running (Rate/Distance/Speed/GoalUpdated return status() = RUNNING),
-    failure (SingleTrigger), success (PathLongerOnApproach)."""
-    running = bool(mem[n.id]) if n.bt != "PathLongerOnApproach" else False
+    failure (SingleTrigger)."""
+    running = bool(mem[n.id])
     if not running and not _choice(t, n):
         _set(t, n, False)
-        return {"SingleTrigger": F, "PathLongerOnApproach": S}.get(n.bt, R)
+        return F if n.bt == "SingleTrigger" else R
     s = ip._node(n.children[0], t, mem)
     _set(t, n, s == R)
     return s
+
+
+def _path_longer(ip, n, t, mem):
+    """PathLongerOnApproach: choice `open` → the child is ticked; else
+    success without touching the child: a running child is left running,
+    not halted (n's status is success, so no parent halts it) until n is
+    ticked open again (memory 2: the child's subtree keeps its memory)."""
+    if not _choice(t, n):
+        if mem[n.id]:
+            freeze(n.children[0], t, mem)
+        _set(t, n, 2 if mem[n.id] else 0)
+        return S
+    s = ip._node(n.children[0], t, mem)
+    _set(t, n, 1 if s == R else 0)
+    return s
+
+
+def parked(nodes, new: dict) -> set:
+    """Ids of the BT.CPP nodes below a PathLongerOnApproach left with
+    memory 2 (`new`: memory after the tick): they keep their old memory."""
+    out = set()
+    for n in nodes:
+        if isinstance(n, m.BtNode) and n.bt == "PathLongerOnApproach" and new.get(n.id) == 2:
+            out |= {x.id for x in m.walk(n.children[0]) if isinstance(x, m.BtNode)}
+    return out
 
 
 def _pipeline(ip, n, t, mem):
@@ -508,5 +537,5 @@ _TICKS = {
     "Delay": _delay, "Timeout": _timeout,
     "PipelineSequence": _pipeline, "RecoveryNode": _recovery, "RoundRobin": _round_robin,
     "PersistentSequence": _persistent, "NonblockingSequence": _nonblocking,
-    **{g: _gate for g in GATES_RUNNING + ("SingleTrigger", "PathLongerOnApproach")},
+    **{g: _gate for g in GATES_RUNNING + ("SingleTrigger",)}, "PathLongerOnApproach": _path_longer,
 }

@@ -365,6 +365,8 @@ class Interpreter:
                 new_mem.append((n.id, mem[n.id]))
             else:
                 new_mem.append((n.id, self._mem_default[n.id]))
+        keep = btcpp.parked(self.memory_nodes, dict(new_mem))  # left running under PathLongerOnApproach
+        new_mem = [(k, mem[k] if k in keep else v) for k, v in new_mem]
         nxt = State(
             tuple((k, t.values[k]) for k in self.var_names),
             tuple(new_mem),

@@ -12,7 +12,8 @@ statuses of the children p ticked. Then:
 * the next memory: the path's new memory if n was ticked (its halt() value,
   interp/btcpp.halted, when n returned running but an ancestor did not),
   else `not_ticked(old)`, or the old value in a branch WhileDoElse left
-  running untouched ("frozen").
+  running untouched ("frozen") and below a PathLongerOnApproach that left
+  its running child alone (memory 2, kept until it is ticked open).
 RoundRobin and RecoveryNode may tick their children in another order than
 the children's; there the lowering refuses children that read what a
 sibling writes (the stages would be out of order).
@@ -70,6 +71,9 @@ class BtCpp:
 
         for j, c in enumerate(n.children):
             frozen_here = self._bt_frozen_children(j, table, cond, below)
+            if n.bt == "PathLongerOnApproach":  # succeeded, child left running: kept until n is ticked open
+                idle = and_(not_(A), eq(Ref(mem.name), Const(dom.index(2))))
+                frozen_here = {0: or_(idle, *[cond(p, len(p.steps)) for p in table if 0 in p.frozen])}
             prefixes = {}
             for p in table:
                 for q, (i, _) in enumerate(p.steps):
