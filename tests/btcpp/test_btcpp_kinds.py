@@ -321,3 +321,12 @@ def test_path_longer_on_approach_lowering_agrees(nusmv, tmp_path):
     from differential_support import assert_nusmv_agrees_with_interpreter
     model = loads(PARKED, "p.bt")
     assert_nusmv_agrees_with_interpreter(model, {}, nusmv, tmp_path, "parked")
+
+
+def test_a_kept_retry_count_survives_a_parent_reset():
+    """recovery_node.cpp:75 returns FAILURE without halt(); ControlNode::haltChild
+    halts RUNNING children only (control_node.cpp:58): a reset keeps the count."""
+    from btm_verify.interp import btcpp
+    rn = next(c for n, c, _, _, _ in CASES if n == "recovery_skipped_keeps_retry_count").model.root
+    assert btcpp.not_ticked(rn, (0, 1, True)) == (0, 1, True)
+    assert btcpp.not_ticked(rn, (0, 1, False)) == btcpp.halted(rn, (1, 1, False)) == (0, 0, False)
