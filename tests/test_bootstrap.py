@@ -12,12 +12,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def run_engine_step(tmp_path: Path, cache: Path) -> str:
+def run_engine_step(tmp_path: Path, cache: Path, path: str | None = None) -> str:
     venv = tmp_path / "venv" / "bin"
     venv.mkdir(parents=True)
     (venv / "python").write_text(f'#!/bin/sh\nexec {sys.executable} "$@"\n')
@@ -25,7 +24,7 @@ def run_engine_step(tmp_path: Path, cache: Path) -> str:
     for f in venv.iterdir():
         f.chmod(0o755)
     script = f'. {ROOT}/scripts/_bootstrap.sh; BTMV_VENV={tmp_path}/venv; btmv_engine'
-    env = dict(os.environ, XDG_CACHE_HOME=str(cache), BTM_VERIFY_ENGINE="")
+    env = dict(os.environ, XDG_CACHE_HOME=str(cache), BTM_VERIFY_ENGINE="", PATH=path or os.environ["PATH"])
     env.pop("NUXMV", None)
     done = subprocess.run(["bash", "-c", script], env=env, capture_output=True, text=True,
                           timeout=120)
@@ -33,13 +32,13 @@ def run_engine_step(tmp_path: Path, cache: Path) -> str:
     return done.stdout
 
 
-@pytest.mark.skipif(not shutil.which("berkeley-abc"), reason="needs Debian's berkeley-abc")
 def test_abc_alone_still_builds_nusmv(tmp_path):
     empty_cache = tmp_path / "cache"
     empty_cache.mkdir()
-    if shutil.which("NuSMV") or shutil.which("nuXmv"):
-        pytest.skip("a NuSMV/nuXmv on PATH satisfies the probe")
-    assert run_engine_step(tmp_path, empty_cache).strip() == "install called: engine install"
+    assert shutil.which("berkeley-abc"), "the bootstrap installs Debian's berkeley-abc"
+    no_bdd = os.pathsep.join(d for d in os.environ["PATH"].split(os.pathsep)  # only ABC is found
+                             if not any((Path(d) / b).exists() for b in ("NuSMV", "nuXmv")))
+    assert run_engine_step(tmp_path, empty_cache, no_bdd).strip() == "install called: engine install"
 
 
 def test_cached_nusmv_is_not_rebuilt(tmp_path):

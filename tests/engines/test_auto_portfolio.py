@@ -26,8 +26,9 @@ PRODUCT = ROOT / "tests" / "fixtures" / "portfolio" / "product.bt"
 DRONE = ROOT / "models" / "drone_10x10_sparse.bt"
 CTL = ROOT / "models" / "examples" / "ctl.bt"
 
-pytestmark = [pytest.mark.engine,
-              pytest.mark.skipif(shutil.which("berkeley-abc") is None, reason="ABC (berkeley-abc) is not installed")]
+# ABC is a set-up dependency (the bootstrap installs berkeley-abc): a missing one fails.
+pytestmark = pytest.mark.engine
+# the race itself needs 2 cores; what 1 core does is test_on_one_core_there_is_no_race
 two_cores = pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="the race needs 2+ cores")
 
 
@@ -99,8 +100,6 @@ def test_without_method_nusmv_answers_alone(tmp_path):
 
 
 def test_on_one_core_there_is_no_race(tmp_path):
-    if shutil.which("taskset") is None:
-        pytest.skip("taskset (util-linux) is not installed")
     proc, report, res = run(tmp_path, DRONE, "--method", "auto", "--spec", "safety",
                             prefix=("taskset", "-c", "0"))
     assert proc.returncode == 0, proc.stderr
