@@ -5,9 +5,9 @@ Never imports ir/, smv/ or traces/: it must not share the code it checks.
 from .events import (Choice, ChoiceMade, MonitorStep, NodeEnter, NodeExit, Returned, Skipped,
                      TickResult, Write)
 from .expr import EvalError, compile_expr, div_trunc, evaluate, mod_trunc
-from .explore import (ExplorationLimit, Graph, Lasso, check_invariant, check_ltl, explore,
+from .explore import (ExplorationLimit, Graph, Lasso, check_invariant, check_ltl, explore, replay,
                       reachable_pairs)
-from .interpreter import Interpreter, MissingChoice, monitors_used, replay
+from .interpreter import Interpreter, MissingChoice, monitors_used
 from .state import State
 
 __all__ = [

@@ -231,3 +231,15 @@ def _accepting_lasso(g: Graph, dg, parent: dict, accepting) -> Lasso | None:
             cycle = [a] + back[:-1]
         return Lasso([entry(n) for n in prefix], [entry(n) for n in cycle])
     return None
+
+
+def replay(interp: Interpreter, initial_state: State, choices_per_tick) -> list[TickResult]:
+    """Tick from `initial_state` once per entry of `choices_per_tick` (each a
+    dict choice -> value); returns the tick results in order."""
+    out = []
+    state = initial_state
+    for choices in choices_per_tick:
+        r = interp.tick(state, choices)
+        out.append(r)
+        state = r.next_state
+    return out

@@ -38,6 +38,7 @@ from .events import (Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped
                      TickResult, Write)
 from ..semantics import Status
 from .expr import EvalError, compile_expr, in_domain
+from .parallel import parallel_status
 from .stages import stage_values, stages_read
 from .state import State
 
@@ -565,39 +566,3 @@ class Interpreter:
         t.events.append(MonitorStep(s.monitor, s.mode, before, after, verdict, node, s.id,
                                     kept, tuple(sorted(valuation.items()))))
         self._write(t, s.var, verdict, node, s)
-
-
-def parallel_status(node: m.Parallel, sts: list) -> str:
-    """A parallel's status from its children's (a child skipped by memory counts as success).
-
-    success_on_all / success_on_one / success_on_selected are py_trees'
-    ParallelPolicy classes: failure as soon as any child fails; else success
-    if all / at least one / all selected children succeeded; else running.
-    success_on_one_or_all_fail: success if any succeeds, else running if any
-    runs, else failure."""
-    policy = node.policy
-    if policy == "success_on_one_or_all_fail":
-        return SUCCESS if SUCCESS in sts else RUNNING if RUNNING in sts else FAILURE
-    if FAILURE in sts:
-        return FAILURE
-    if policy == "success_on_all":
-        done = all(s == SUCCESS for s in sts)
-    elif policy == "success_on_one":
-        done = SUCCESS in sts
-    elif policy == "success_on_selected":
-        done = all(sts[i] == SUCCESS for i in node.selected)
-    else:
-        raise InternalError(f"interpreter: unknown parallel policy {policy!r}")
-    return SUCCESS if done else RUNNING
-
-
-def replay(interp: Interpreter, initial_state: State, choices_per_tick) -> list[TickResult]:
-    """Tick from `initial_state` once per entry of `choices_per_tick` (each a
-    dict choice -> value); returns the tick results in order."""
-    out = []
-    state = initial_state
-    for choices in choices_per_tick:
-        r = interp.tick(state, choices)
-        out.append(r)
-        state = r.next_state
-    return out
