@@ -1,7 +1,7 @@
 """Declarations: BehaVerify constants, enumerations, variables and DEFINEs to .bt."""
 from __future__ import annotations
 
-from .exprs import NotConstant
+from .exprs import NotConstant, dicts_in
 
 
 class Declarations:
@@ -73,18 +73,7 @@ class Declarations:
     def all_names(self) -> set:
         """Every name the model declares (variables, nodes, sub-trees, members): an enum's name avoids them."""
         if getattr(self, "_names", None) is None:
-            found = set()
-
-            def walk(o):
-                if isinstance(o, dict):
-                    if isinstance(o.get("name"), str):
-                        found.add(o["name"])
-                    for v in o.values():
-                        walk(v)
-                elif isinstance(o, list):
-                    for v in o:
-                        walk(v)
-            walk(self.data)
+            found = {d["name"] for d in dicts_in(self.data) if isinstance(d.get("name"), str)}
             self._names = found | {m for m in self.data.get("enumerations") or [] if isinstance(m, str)}
         return self._names
 

@@ -312,3 +312,14 @@ def _list(x) -> list:
 def _one(x):
     """textX gives `values` as a list when another rule alternative uses +=; here it is one."""
     return x[0] if isinstance(x, list) else x
+
+
+def dicts_in(o):
+    """Every dict in the parsed model's JSON `o` (nested dicts and lists), depth first."""
+    if isinstance(o, dict):
+        yield o
+        for v in o.values():
+            yield from dicts_in(v)
+    elif isinstance(o, list):
+        for v in o:
+            yield from dicts_in(v)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+from .exprs import dicts_in
 from .leaves import DUMMY
 
 SPEC_KIND = {"INVARSPEC": "invariant", "LTLSPEC": "ltl", "CTLSPEC": "ctl"}
@@ -136,21 +137,8 @@ class Trees:
         return [v for v, _node in self.writes]
 
     def reads_of(self, cs) -> set:
-        out = set()
-
-        def walk(x):
-            if isinstance(x, dict):
-                atom = x.get("atom")
-                if isinstance(atom, dict) and atom.get("reference") in self.vars:
-                    out.add(atom["reference"])
-                for v in x.values():
-                    walk(v)
-            elif isinstance(x, list):
-                for v in x:
-                    walk(v)
-
-        walk(cs)
-        return out
+        atoms = (d.get("atom") for d in dicts_in(cs))
+        return {a["reference"] for a in atoms if isinstance(a, dict) and a.get("reference") in self.vars}
 
     def specs(self) -> None:
         self.in_spec = True
