@@ -18,6 +18,14 @@ def pytest_configure(config):
 
 
 @pytest.fixture(scope="session")
+def abc():
+    """The ABC Engine (berkeley-abc, which the bootstrap installs); missing: the test fails."""
+    from btm_verify.engines.abc import find_abc
+
+    return find_abc()
+
+
+@pytest.fixture(scope="session")
 def nusmv():
     """The NuSMV Engine (btm_verify.engines.NuSMV), found like `find_engine('nusmv')`."""
     from btm_verify.engines import find_engine

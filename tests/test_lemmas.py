@@ -14,7 +14,6 @@ import sys
 import pytest
 
 from btm_verify import api
-from btm_verify.engines.abc import find_abc
 
 pytestmark = pytest.mark.engine
 
@@ -29,10 +28,6 @@ tree sequence { step }
 LEMMAS = "lemma even = x mod 2 == 0\nlemma low = x < 4\n"
 SPECS = "spec never7 = invariant x != 7\nspec back = ltl G F x == 0\n"
 
-
-@pytest.fixture(scope="module")
-def abc():
-    return find_abc()
 
 
 def _write(tmp_path, text, name="m.bt"):

@@ -10,7 +10,6 @@ import pytest
 
 from btm_verify.aiger import AigerProblem
 from btm_verify.engines import Property
-from btm_verify.engines.abc import find_abc
 from btm_verify.interp import Interpreter, check_invariant
 from btm_verify.ir.lower import lower
 from btm_verify.smv.emit import render
@@ -22,10 +21,6 @@ pytestmark = pytest.mark.engine
 
 SEEDS = range(20)
 
-
-@pytest.fixture(scope="module")
-def abc():
-    return find_abc()  # EngineError (test fails) if berkeley-abc is missing
 
 
 def _invariants(ts):

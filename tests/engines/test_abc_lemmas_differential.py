@@ -15,7 +15,6 @@ from dataclasses import replace
 import pytest
 
 from btm_verify import api
-from btm_verify.engines.abc import find_abc
 from btm_verify.interp import Interpreter, check_invariant, check_ltl
 from btm_verify.ir.lower import lower
 from btm_verify.pipeline import Lowered
@@ -26,10 +25,6 @@ pytestmark = pytest.mark.engine
 
 SEEDS = range(12)
 
-
-@pytest.fixture(scope="module")
-def abc():
-    return find_abc()
 
 
 def _with_lemmas(model):

@@ -14,7 +14,6 @@ import pytest
 from btm_verify.aiger import AigerProblem
 from btm_verify.dsl.model import Spec
 from btm_verify.engines import Property
-from btm_verify.engines.abc import find_abc
 from btm_verify.interp import Interpreter, check_ltl
 from btm_verify.ir.lower import lower
 from btm_verify.ltl.formula import Atom, UnOp
@@ -27,10 +26,6 @@ pytestmark = pytest.mark.engine
 
 SEEDS = range(15)
 
-
-@pytest.fixture(scope="module")
-def abc():
-    return find_abc()
 
 
 def gf_model(seed):
