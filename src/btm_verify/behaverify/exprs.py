@@ -212,7 +212,7 @@ class Exprs:
         if cs.get("trace_num"):
             self.fail(cs, "a hypersafety trace reference (`trace`)")
         if cs.get("node_name"):
-            self.fail(cs, "reading another node's local variable (`node`)")
+            return self.local_of_node_text(cs)
         if atom.get("constant") is not None:
             c = atom["constant"]
             if isinstance(c, bool):
@@ -230,6 +230,21 @@ class Exprs:
         if ref in self.consts:
             return self.name_of(ref)
         return self.variable_text(ref, cs)
+
+    def local_of_node_text(self, cs) -> str:
+        """`x node a`: action a's local variable x (the blackboard variable `a_x`)."""
+        ref, node = cs["atom"].get("reference"), (cs["node_name"].get("atom") or {}).get("reference")
+        owner = next((a for a in self.data["action_nodes"] if a["name"] == node), None)
+        if owner is None or ref not in {v["_ref"] for v in owner["local_variables"]}:
+            self.fail(cs, f"`{ref} node {node}`, which is not a local variable of an action named {node}")
+        if cs.get("read_at") is not None:
+            self.fail(cs, f"a stage (`at`) of the local variable `{ref} node {node}`",
+                      "read its last stage (no `at`)")
+        saved, self.node = self.node, node
+        try:
+            return self.variable_text(ref, cs)
+        finally:
+            self.node = saved
 
     def call_text(self, cs, f) -> str:
         name = f["function_name"]

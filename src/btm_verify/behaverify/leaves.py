@@ -62,20 +62,41 @@ class Leaves:
         self.fail(st, "a BehaVerify monitor statement", "use a .bt `monitor` with `test`/`commit`")
 
     def read_statement(self, rs) -> list:
-        if rs.get("condition_variable"):
-            self.fail(rs, "read_environment's condition_variable")
-        if rs.get("non_determinism") == "non_determinism":
-            self.fail(rs, "read_environment's non_determinism condition",
-                      "read into a helper variable `h := any` and guard the read with it")
+        """`read_environment`: its statements under its condition. With a `condition_variable` cv
+        (BehaVerify: cv := cond, or any of true/false when cond holds with `non_determinism`, else false;
+        then the statements run iff cv) the flag is written first and guards the statements."""
         body = []
         for vs in rs["variable_statements"]:
             body += self.var_statement(vs)
+        cv = rs.get("condition_variable")
+        if cv:
+            return self.flagged_read(rs, cv["_ref"], body)
         try:
             if self.value(rs["condition"]) is True:
                 return body
         except Exception:  # not a constant: a guarded read
             pass
         return [f"if {self.text(rs['condition'])} {{"] + ["  " + b for b in body] + ["}"]
+
+    def flagged_read(self, rs, ref, body) -> list:
+        if ref in self.arrays:
+            self.fail(rs, f"read_environment's condition_variable '{ref}', an array",
+                      "use a boolean variable that is not an array as the condition variable")
+        flag = self.variable_text_plain(ref, rs)
+        self.current_writes.append(ref)
+        chosen = "any {true, false}" if rs.get("non_determinism") == "non_determinism" else "true"
+        try:
+            always = self.value(rs["condition"]) is True
+        except Exception:  # not a constant
+            always = False
+        if always:
+            lines = [f"{flag} := {chosen}"]
+        elif chosen == "true":
+            lines = [f"{flag} := {self.text(rs['condition'])}"]
+        else:
+            lines = [f"if {self.text(rs['condition'])} {{", f"  {flag} := {chosen}", "} else {",
+                     f"  {flag} := false", "}"]
+        return lines + [f"if {flag} {{"] + ["  " + b for b in body] + ["}"]
 
     def write_statement(self, ws) -> list:
         body = []
@@ -131,6 +152,8 @@ class Leaves:
         self.update_writes = self.current_writes
         if body and getattr(self, "freeze_update", None):
             body = [f"if {self.freeze_update} {{", *("  " + b for b in body), "}"]
+            if getattr(self, "tick_marker", None):
+                body.append(f"{self.tick_marker[0]} := false")
         if body:
             self.emit("update {")
             for line in body:

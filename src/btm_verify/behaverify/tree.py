@@ -126,12 +126,34 @@ class Trees:
             pass
         text = self.text(cond)
         if self.data["update"]:
-            read = self.reads_of(cond)
-            if read & set(self.written_by_tree()):
-                self.fail(cond, "a tick prerequisite over variables the tree writes, with an environment update",
-                          "BehaVerify freezes the environment when the prerequisite is false")
-            self.freeze_update = text
+            # BehaVerify freezes the environment when the prerequisite was false *before* the tick. If the
+            # tree writes none of its variables, it reads the same after the tree; else a marker records
+            # that the tree was ticked (tick_marker).
+            if self.reads_of(cond) & set(self.written_by_tree()):
+                self.tick_marker = self.fresh_names("bv_ticked", "bv_mark_tick", "bv_tick")
+                self.freeze_update = self.tick_marker[0]
+            else:
+                self.freeze_update = text
         self.emit(f"prerequisite {text}")
+
+    def fresh_names(self, *names) -> tuple:
+        """`names`, each with `_` added until no BehaVerify name has it."""
+        taken = self.all_names() | self.reserved
+        out = []
+        for n in names:
+            while n in taken:
+                n += "_"
+            out.append(n)
+        return tuple(out)
+
+    def mark_ticks(self, env: list, leaves: list, tree: list) -> None:
+        """The tick marker: an environment flag set by a first leaf of a sequence around the root and
+        cleared by the update (leaves.update_block), so the update can run only in ticked ticks."""
+        flag, mark, seq = self.tick_marker
+        env.append(f"{flag}: bool = false  # true only during a tick in which the tree ran")
+        leaves += [f"action {mark} {{", f"  {flag} := true", "  return success", "}"]
+        tree[:] = [f"tree sequence {seq} {{", f"  {mark}", "  " + tree[0][len("tree "):],
+                   *("  " + line for line in tree[1:]), "}"]
 
     def written_by_tree(self) -> list:
         return [v for v, _node in self.writes]
