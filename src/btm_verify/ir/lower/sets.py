@@ -208,15 +208,20 @@ def _allowed(d: Domain | None):
 
 
 def set_formula(elems: list, points: list, boxes: list, doms: list, orders: list) -> object:
-    """``tuple(elems) in (points ∪ union(boxes))`` as an IR formula: the
-    smallest over the coordinate `orders` (lists of positions) tried;
-    `doms[i]`: elems[i]'s Domain or None. `points` are plain value tuples."""
+    """``tuple(elems) in (points ∪ union(boxes))`` as an IR formula, split on
+    the coordinates in one of the `orders` (lists of positions; every order
+    gives an equivalent formula, they differ in size only): with fewer than
+    `TRY_ALL_BELOW` boxes and points the smallest formula over all orders,
+    else the order `pick_order` estimates best (one diagram instead of one per
+    order). `doms[i]`: elems[i]'s Domain or None. `points` are plain value tuples."""
     for i, a in enumerate(map(_allowed, doms)):
         if a is not None:
             points = [t for t in points if t[i] in a]
     clipped = [c for b in boxes for c in clip_box(b, doms)]
     if not points and not clipped:
         return FALSE
+    if len(orders) > 1 and len(points) + len(clipped) >= TRY_ALL_BELOW:
+        orders = [pick_order(points, clipped, orders)]
     best = None
     for order in orders:
         es = [elems[i] for i in order]
@@ -233,6 +238,24 @@ def set_formula(elems: list, points: list, boxes: list, doms: list, orders: list
         if best is None or size(f) < size(best):
             best = f
     return best
+
+
+TRY_ALL_BELOW = 2000  # boxes + points from which only the estimated best order is built
+
+
+def pick_order(points: list, boxes: list, orders: list) -> list:
+    """The order whose first two coordinates (the first one for pairs) take
+    the fewest distinct column combinations over the boxes and points (the
+    first such order on ties). The diagram branches on those coordinates
+    first, so fewer combinations mean fewer paths, each repeating the formula
+    of the coordinates after them. An estimate: on the committed drone models
+    (4-tuple sets of 2-55 k boxes) it names the order with the smallest
+    formula every time; a wrong guess costs formula size, never meaning."""
+    def spread(order: list) -> int:
+        k = min(2, len(order) - 1)
+        get = itemgetter(*order[:k]) if k > 1 else itemgetter(order[0])
+        return len({get(b) for b in boxes} | {get(point_box(t)) for t in points})
+    return min(orders, key=spread)
 
 
 def _formula(dia: _Diagram, nid: int, level: int, es: list, ds: list, memo: dict):
