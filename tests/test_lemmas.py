@@ -128,3 +128,28 @@ def test_lemma_that_times_out_is_not_assumed(tmp_path, abc):
     assert lemma.result.verdict == "timeout" and not lemma.assumed and "timeout" in lemma.result.message
     assert rows["never7"].result.verdict == "holds" and rows["never7"].assumes == ()
     assert result.exit_code == 2  # no verdict for a claim of the model
+
+
+RESTATED = EVENS + "lemma below7 = x != 7\nspec never7 = invariant x != 7\nspec small = invariant x < 4\n"
+
+
+@pytest.mark.parametrize("engine_name", ["nusmv", "abc"])
+def test_spec_that_restates_a_lemma_takes_its_verdict(tmp_path, engine_name, nusmv, abc):
+    f = _write(tmp_path, RESTATED.replace("x != 7", "x != 6"))  # false: the lemma's trace is the spec's
+    rows = _rows(api.check(str(f), specs=["never7", "small"], engine=nusmv if engine_name == "nusmv" else abc))
+    lemma, spec = rows["below7"], rows["never7"]
+    assert lemma.result.verdict == spec.result.verdict == "violated"
+    assert spec.result.method == "= lemma below7" and spec.result.kind == "invariant"
+    assert spec.trace is not None and spec.trace.confirmed and spec.trace.spec == "never7"
+    assert spec.trace.states() == lemma.trace.states() and spec.trace.states()[-1]["x"] == 6
+    assert rows["small"].result.method != "= lemma below7"  # another condition is checked itself
+
+
+def test_cli_prints_a_restated_lemmas_trace_once(tmp_path, nusmv):
+    f = _write(tmp_path, RESTATED.replace("x != 7", "x != 6"))
+    proc = subprocess.run([sys.executable, "-m", "btm_verify.cli", "check", str(f), "--spec", "never7",
+                           "--engine", "nusmv"], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stdout.count("tick 0") == 1  # one trace printed
+    assert "spec never7 (invariant) VIOLATED" in proc.stdout
+    assert "the same tick trace as spec below7 above" in proc.stdout

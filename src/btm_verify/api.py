@@ -135,7 +135,7 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
     if bound is None and method == "bmc":
         bound = 20
     out = CheckResult(lowered, engine, build_seconds=time.monotonic() - started)
-    order = lemma_plan(lowered.model, chosen)
+    order = lemma_plan(lowered.model, chosen, condition=lambda s: smv_props[s.name].expr)
     spec_of = {smv_props[s.name].name: s for s in order.order}
     runner = _Runner(lowered, engine, smv_props, spec_of, out, dict(method=method, bound=bound, timeout=timeout,
                      interactive=interactive), on_progress, [smv_props[s.name].name for s in order.order])
@@ -143,6 +143,15 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
         runner.tmp = Path(tmp)
         results = check_with_lemmas(order, runner.run, lambda: out.fault is not None,
                                     bdd=_bdd_invariants(engine, method))
+    by_spec = {spec_of[r.name].name: r for r in results}
+    for name, lemma in order.restates.items():  # answered by the lemma with the same condition
+        if lemma in by_spec:
+            spec_of[smv_props[name].name] = lowered.model.specs[name]
+            results.append(replace(by_spec[lemma], name=smv_props[name].name,
+                                   method=f"= lemma {lemma}", seconds=0.0))
+            order.assumed[name] = order.assumed.get(lemma, ())
+    asked = [smv_props[s.name].name for s in order.lemmas + [s for s in chosen if not s.lemma]]
+    results.sort(key=lambda r: asked.index(r.name))  # restated specs back in their place
     for res in results:
         spec = spec_of[res.name]
         try:
@@ -198,6 +207,10 @@ class _Runner:
             if order is not None:
                 smv_path.with_suffix(".ord").write_text(order)
         source = smv_path
+        from .aiger.problem import refusal
+
+        if getattr(self.engine, "bdd", None) and refusal(self.lowered.ts):  # the portfolio's BDD side alone
+            self.engine = self.engine.bdd
         if getattr(self.engine, "input_format", "smv") == "aiger":  # ABC and the portfolio
             if self.problem is None:
                 from .aiger import AigerProblem

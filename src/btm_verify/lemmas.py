@@ -25,6 +25,7 @@ class Plan:
 
     lemmas: list
     others: list
+    restates: dict = field(default_factory=dict)  # spec name -> the lemma with its condition
     assumed: dict = field(default_factory=dict)  # spec name -> the lemma names it assumed
     proved: list = field(default_factory=list)   # lemma names proved (so assumed after)
 
@@ -33,11 +34,19 @@ class Plan:
         return self.lemmas + self.others
 
 
-def plan(model, chosen) -> Plan:
+def plan(model, chosen, condition: Callable | None = None) -> Plan:
     """Every lemma of `model` (declaration order), then the `chosen` specs that are
-    not lemmas."""
+    not lemmas. With `condition(spec)` (its lowered property), a chosen invariant whose
+    condition is a lemma's is not checked again: it `restates` that lemma and takes
+    its verdict (the drone models' `safety` and `drone_free`)."""
     lemmas = [s for s in model.specs.values() if getattr(s, "lemma", False)]
-    return Plan(lemmas, [s for s in chosen if not getattr(s, "lemma", False)])
+    p = Plan(lemmas, [s for s in chosen if not getattr(s, "lemma", False)])
+    if condition is not None:
+        stated = {condition(lem): lem.name for lem in lemmas}
+        p.restates = {s.name: stated[condition(s)] for s in p.others
+                      if s.kind == "invariant" and condition(s) in stated}
+        p.others = [s for s in p.others if s.name not in p.restates]
+    return p
 
 
 def check_with_lemmas(p: Plan, run: Callable[[list, tuple], list], failed: Callable[[], bool],

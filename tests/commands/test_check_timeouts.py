@@ -22,7 +22,7 @@ def verdicts(stdout: str) -> dict:
 
 
 def test_timeout_is_per_spec_and_the_run_goes_on():
-    r = subprocess.run([str(BTMV), "check", str(MODEL), "-q", "--timeout", "4"],
+    r = subprocess.run([str(BTMV), "check", str(MODEL), "--engine", "nusmv", "-q", "--timeout", "4"],
                        capture_output=True, text=True, timeout=300)
     assert verdicts(r.stdout) == {"fast_first": "holds", "slow_mult": "timeout", "fast_last": "holds",
                                   "broken": "violated"}, r.stdout + r.stderr
@@ -37,7 +37,7 @@ def test_timeout_is_per_spec_and_the_run_goes_on():
 
 def test_timeout_without_violation_exits_2(tmp_path):
     out = tmp_path / "r.json"
-    r = subprocess.run([str(BTMV), "check", str(MODEL), "-q", "--timeout", "2", "--spec", "slow_mult",
+    r = subprocess.run([str(BTMV), "check", str(MODEL), "--engine", "nusmv", "-q", "--timeout", "2", "--spec", "slow_mult",
                         "--spec", "fast_last", "--json", str(out), "--junit", str(tmp_path / "j.xml")],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 2, r.stdout + r.stderr

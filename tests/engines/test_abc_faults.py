@@ -6,6 +6,7 @@ engines in the test suite, and only test fault handling.
 """
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import time
@@ -62,9 +63,12 @@ def test_broken_abc_is_an_engine_error(tmp_path, mode, words):
 
 
 def test_hanging_abc_is_killed_at_the_timeout(tmp_path):
+    """A per-spec timeout is that spec's verdict (the run goes on): the lemma drone_free and
+    safety (its same condition) both report "timeout", exit 2."""
     proc, seconds = run_check(str(fake_abc(tmp_path, "hang")), timeout=3)
-    line = one_line_error(proc)
-    assert "timeout" in line and "killed" in line
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stdout + proc.stderr
+    rows = re.findall(r"^(\w+)\s+│\s+\w+\s+│\s+(\w+)", proc.stdout, re.M)
+    assert rows == [("drone_free", "timeout"), ("safety", "timeout")], proc.stdout
     assert seconds < 30
 
 

@@ -41,7 +41,8 @@ def run(tmp_path, *extra):
 def test_each_spec_answered_by_the_first_engine_with_a_verdict(tmp_path):
     proc, res = run(tmp_path, "--spec", "safety", "--spec", "liveness")
     assert proc.returncode == 0, proc.stderr
-    assert res["safety"]["verdict"] == "holds" and "won" in res["safety"]["method"]
+    assert res["drone_free"]["verdict"] == "holds" and "won" in res["drone_free"]["method"]
+    assert res["safety"]["verdict"] == "holds" and res["safety"]["method"] == "= lemma drone_free"
     assert res["liveness"]["verdict"] == "holds"
     assert res["liveness"]["method"].startswith("bdd (nusmv won)")
 

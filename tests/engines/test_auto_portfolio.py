@@ -1,4 +1,4 @@
-"""`check --method auto`: NuSMV's BDDs race ABC per spec on 2+ cores (engines/portfolio.py).
+"""`check` (`--method auto`, the default): NuSMV's BDDs race ABC per spec on 2+ cores (engines/portfolio.py).
 
 Each side wins once: on tests/fixtures/portfolio/product.bt NuSMV needs minutes to
 build the relation while ABC's k-induction proves both invariants in about a
@@ -6,8 +6,9 @@ second, so NuSMV is killed mid-build; on the sparse 10x10 drone NuSMV proves
 liveness in seconds while ABC (pdr on the liveness-to-safety product) cannot, so
 ABC is killed. After every run no process whose command line names the run's
 temporary folder is alive (read from /proc through psutil) and the folder is
-empty. Without `--method`, with one core, without ABC, or for a CTL spec ABC
-cannot encode there is no race: the BDD engine answers alone.
+empty. With one engine named (`--method bdd`, `--engine nusmv`, BTM_VERIFY_ENGINE),
+with one core, without ABC, or for a CTL spec ABC cannot encode there is no race:
+the BDD engine answers alone.
 """
 from __future__ import annotations
 
@@ -89,14 +90,25 @@ def test_a_crashing_abc_leaves_the_race_to_nusmv(tmp_path):
     proc, report, res = run(tmp_path, DRONE, "--method", "auto", "--spec", "safety", env=env)
     assert proc.returncode == 0, proc.stderr
     assert report["engine"]["name"] == "portfolio"
-    assert res["safety"]["verdict"] == "holds" and res["safety"]["method"] == "bdd (nusmv won)"
+    assert res["drone_free"]["method"] == "bdd (nusmv won)"  # safety states the lemma drone_free
+    assert res["safety"]["verdict"] == "holds" and res["safety"]["method"] == "= lemma drone_free"
 
 
-def test_without_method_nusmv_answers_alone(tmp_path):
+@two_cores
+def test_without_method_the_engines_race(tmp_path):
     proc, report, res = run(tmp_path, DRONE, "--spec", "safety")
     assert proc.returncode == 0, proc.stderr
+    assert report["engine"]["name"] == "portfolio"
+    assert res["drone_free"]["method"].endswith(" won)")
+
+
+@pytest.mark.parametrize("how", [("--method", "bdd"), ("--engine", "nusmv"), ("BTM_VERIFY_ENGINE=nusmv",)])
+def test_one_engine_named_answers_alone(tmp_path, how):
+    env = dict(os.environ, BTM_VERIFY_ENGINE="nusmv") if how[0].startswith("BTM") else None
+    proc, report, res = run(tmp_path, DRONE, "--spec", "safety", *(how if env is None else ()), env=env)
+    assert proc.returncode == 0, proc.stderr
     assert report["engine"]["name"] == "nusmv"
-    assert res["safety"]["method"] == "bdd"
+    assert res["drone_free"]["method"] == "bdd"
 
 
 def test_on_one_core_there_is_no_race(tmp_path):
@@ -104,7 +116,7 @@ def test_on_one_core_there_is_no_race(tmp_path):
                             prefix=("taskset", "-c", "0"))
     assert proc.returncode == 0, proc.stderr
     assert report["engine"]["name"] == "nusmv"
-    assert res["safety"]["method"] == "bdd"
+    assert res["drone_free"]["method"] == "bdd"
 
 
 def test_without_abc_nusmv_answers_alone(tmp_path):
@@ -117,7 +129,7 @@ def test_without_abc_nusmv_answers_alone(tmp_path):
     proc, report, res = run(tmp_path, DRONE, "--method", "auto", "--spec", "safety", env=env)
     assert proc.returncode == 0, proc.stderr
     assert report["engine"]["name"] == "nusmv"
-    assert res["safety"]["method"] == "bdd"
+    assert res["drone_free"]["method"] == "bdd"
 
 
 @two_cores

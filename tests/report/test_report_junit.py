@@ -66,7 +66,7 @@ def test_an_engine_timeout_is_an_error_and_earlier_results_stay(tmp_path):
     with --timeout 5 the engine is stopped there, with a wide margin on a loaded machine."""
     out = tmp_path / "timeout.xml"
     page = tmp_path / "timeout.html"
-    rc = main(["check", str(DRONE), "-q", "--spec", "safety", "--spec", "liveness_ctl",
+    rc = main(["check", str(DRONE), "--engine", "nusmv", "-q", "--spec", "safety", "--spec", "liveness_ctl",
                "--without-monitor", "loop", "--timeout", "5", "--junit", str(out), "--html", str(page)])
     assert rc == 2
     suite, by_name = cases(out)

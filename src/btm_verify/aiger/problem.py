@@ -22,12 +22,21 @@ from .builder import value
 from .witness import parse_witness
 
 
+#: why a model cannot be bit-blasted (`AigerProblem.refusal`), or None
+def refusal(ts: TransitionSystem) -> str | None:
+    if ts.inits:
+        return ("the AIGER encoding (ABC) has no initial constraints, which `x: T = y` "
+                "(an initial value reading a variable) needs; check this model with --engine nusmv")
+    return None
+
+
 class AigerProblem:
+    """Raises EngineError(`refusal(ts)`) for a model the AIGER encoding cannot express."""
+
     def __init__(self, ts: TransitionSystem, smv_path=None):
         t0 = time.monotonic()
-        if ts.inits:
-            raise EngineError("the AIGER encoding (ABC) has no initial constraints, which `x: T = y` "
-                              "(an initial value reading a variable) needs; check this model with --engine nusmv")
+        if refusal(ts):
+            raise EngineError(refusal(ts))
         self.ts = ts
         self.smv_path = smv_path  # the same model as .smv (the portfolio's BDD side reads it)
         self.blaster = Blaster(ts)

@@ -11,7 +11,6 @@ Exit code 0 if every checked spec holds, 1 if one is violated, 2 on any error
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import threading
 import time
@@ -23,18 +22,10 @@ from ..campaign.session import add_execution_arguments, check_campaign, wants_ca
 from ..engines.base import timeout_arg, timeout_help
 from ..lemmas import plan as lemma_plan
 from ..outputs import Outputs
-from ..traces.render import render
+from ..traces.render import header, render
 from ..traces.report_file import report_text
 from ._shared import (Elapsed, add_force_argument, add_model_arguments, add_nodes_arguments, model_kwargs,
                       nonnegative_int, show_view)
-
-
-class _MethodGiven(argparse.Action):
-    """`--method M`, remembering that it was given (`--method auto` races, the default does not)."""
-
-    def __call__(self, parser, namespace, values, option_string=None):
-        setattr(namespace, self.dest, values)
-        namespace.method_given = True
 
 
 def add_arguments(p):
@@ -47,10 +38,10 @@ def add_arguments(p):
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv / abc / portfolio")
     p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove", "kind"],
-                   default="auto", action=_MethodGiven,
-                   help="auto given explicitly: NuSMV's BDDs race ABC on 2+ cores (the default without "
-                        "--method: the BDD engine alone); pdr, int, bmc3, dprove, kind: ABC's "
-                        "(docs/engines-abc.md)")
+                   default="auto",
+                   help="auto (the default): NuSMV's BDDs race ABC on 2+ cores unless --engine or "
+                        "BTM_VERIFY_ENGINE names one engine; bdd, bmc, ic3: the BDD engine's; pdr, int, "
+                        "bmc3, dprove, kind: ABC's (docs/checking-and-engines.md)")
     p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc); k-induction depth with kind (default 3)")
     p.add_argument("--timeout", type=timeout_arg, metavar="S", help=timeout_help())
     p.add_argument("--interactive", action="store_true", help="one interactive engine session for all specs")
@@ -84,8 +75,7 @@ def run(args) -> int:
     junit_out = outputs.file(args.junit, "--junit") if args.junit else None
     from ..engines.abc import choose_engine
 
-    engine = choose_engine(args.engine, args.method, timeout=args.timeout,
-                           race=getattr(args, "method_given", False))
+    engine = choose_engine(args.engine, args.method, timeout=args.timeout, race=not args.interactive)
     if smv_out is not None:
         outputs.write_text(smv_out, lowered.smv)
     build_seconds = time.monotonic() - started
@@ -106,11 +96,7 @@ def run(args) -> int:
     result.build_seconds = build_seconds
     print_summary(console, engine, result.reports, build_seconds)
     if not args.quiet:
-        for rep in result.reports:
-            if rep.trace is not None:
-                console.print()
-                console.print(render(rep.trace))
-                show_view(console, lowered.model, rep.trace)
+        print_traces(console, lowered.model, result.reports)
     if json_out is not None:
         outputs.write_text(json_out, report_text(result, args.file))
     if html_out is not None or junit_out is not None:
@@ -122,6 +108,25 @@ def run(args) -> int:
     if result.fault is not None:
         raise result.fault
     return result.exit_code
+
+
+def print_traces(console, model, reports) -> None:
+    """Each violated spec's tick trace; a trace equal to one printed above (a lemma that
+    states the spec, as the drone's `drone_free` does) is named, not printed again."""
+    shown: dict[tuple, str] = {}
+    for rep in reports:
+        trace = rep.trace
+        if trace is None:
+            continue
+        console.print()
+        key = (repr(trace.ticks), repr(trace.final_state), trace.loop_start)
+        if key in shown:
+            console.print(header(trace))
+            console.print(f"  the same tick trace as spec {shown[key]} above", style="dim")
+            continue
+        shown[key] = trace.spec
+        console.print(render(trace))
+        show_view(console, model, trace)
 
 
 class ProgressLines:

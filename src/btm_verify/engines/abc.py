@@ -280,9 +280,10 @@ def choose_engine(explicit, method: str, timeout: float | None = None, race: boo
     """The engine for `--engine`/`--method`: ``portfolio`` races the first BDD engine found
     against ABC (engines/portfolio.py); any other explicit engine wins; ABC's own methods
     mean ABC; `ic3` means nuXmv's IC3 when nuXmv is found, else ABC's pdr. `race`
-    (`check --method auto` given explicitly): the portfolio when 2+ cores and both
-    engines are there (`portfolio.auto_engine`), else the one engine found."""
-    from .discovery import find_engine
+    (`check`'s default, `auto`): the portfolio when 2+ cores and both engines are there
+    and `BTM_VERIFY_ENGINE` names no engine order (`portfolio.auto_engine`), else the
+    one engine found."""
+    from .discovery import ORDER_ENV, find_engine
     if explicit and str(explicit).lower() == "portfolio":
         from .portfolio import Portfolio
         return Portfolio(find_engine(None, timeout=timeout), find_abc(None, timeout))
@@ -290,7 +291,7 @@ def choose_engine(explicit, method: str, timeout: float | None = None, race: boo
         return find_engine(explicit, timeout=timeout)
     if method in ABC_METHODS:
         return find_abc(None, timeout)
-    if race and method == "auto":
+    if race and method == "auto" and not os.environ.get(ORDER_ENV):
         from .portfolio import auto_engine
         return auto_engine(timeout)
     engine = find_engine(None, timeout=timeout)

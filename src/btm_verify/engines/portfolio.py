@@ -122,10 +122,10 @@ class Portfolio(Engine):
         finally:
             for side, t in threads.items():
                 _stop(t)
-        if winner is None:
-            if unknown is not None:
-                return unknown
-            raise faults.get("bdd") or faults["abc"]  # the BDD engine's fault says more
+        if winner is None:  # the BDD engine's fault (a timeout) says more than ABC's budget ran out
+            if "bdd" in faults or unknown is None:
+                raise faults.get("bdd") or faults["abc"]
+            return unknown
         return replace(winner, method=f"{winner.method} ({winner.engine} won)")
 
 
