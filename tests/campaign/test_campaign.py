@@ -212,6 +212,30 @@ engines = ["portfolio"]
     assert got[("drone_10x10_sparse", "safety", ())]["verdict"] == "holds"
     capsys.readouterr()
 
+
+def test_local_cluster_workers_get_their_share_of_the_cores(monkeypatch):
+    """Two workers on this machine: each job may use cores // 2, so a portfolio job runs
+    its engines in turn instead of racing on a core another job uses."""
+    import os
+
+    from btm_verify.campaign.execute import _connect
+    from btm_verify.engines import portfolio
+
+    monkeypatch.setenv(portfolio.JOB_CORES_ENV, "")  # what the workers get comes from the cluster
+    with _connect(None, 2) as client:
+        shares = client.run(portfolio.cores)
+    assert sorted(shares.values()) == [max(1, len(os.sched_getaffinity(0)) // 2)] * 2
+
+
+@pytest.mark.parametrize("share, want", [("1", 1), ("0", 1), ("64", None), ("", None), ("x", None)])
+def test_job_cores_caps_the_affinity(monkeypatch, share, want):
+    import os
+
+    from btm_verify.engines import portfolio
+
+    monkeypatch.setenv(portfolio.JOB_CORES_ENV, share)
+    assert portfolio.cores() == (want or len(os.sched_getaffinity(0)))
+
 # --- cache and timeouts (serial: the cache logic is the same for every executor) -----------------
 
 @pytest.fixture

@@ -150,9 +150,13 @@ def _connect(scheduler: str | None, workers: int | None):
         with client:
             yield client
         return
-    n = workers or len(os.sched_getaffinity(0))
+    from ..engines.portfolio import JOB_CORES_ENV
+
+    machine = len(os.sched_getaffinity(0))
+    n = workers or machine
+    share = {JOB_CORES_ENV: str(max(1, machine // n))}  # a portfolio job races only on a core of its own
     with _workers_ignore_sigint():
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, env=share,
                                dashboard_address=None, silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
         yield client

@@ -15,8 +15,13 @@ e.g. ``kind (abc won)`` or ``bdd (nusmv won)``.
 ABC finds liveness counterexamples (lassos) in seconds but proves no drone
 liveness, so on `G F p` its side stops after `LIVENESS_BUDGET` seconds (an
 `unknown` that leaves the core to the BDD engine). Properties ABC cannot encode
-(CTL other than AG AF p, LTL other than G F p) go to the BDD engine alone; on a
-single core there is no race, the BDD engine checks everything.
+(CTL other than AG AF p, LTL other than G F p) go to the BDD engine alone.
+
+On a single core (`cores()`: the CPU affinity, capped by `BTM_VERIFY_JOB_CORES`,
+which a campaign's LocalCluster sets to its workers' share) the portfolio does
+not race but runs the two in turn: ABC first, for at most `SEQUENTIAL_BUDGET`
+seconds of its kind (and half the step's limit), then the BDD engine for what is
+left of the limit if ABC gave no verdict.
 
 `auto_engine()` is what `check --method auto` uses: the portfolio when a BDD
 engine and ABC are both found and there are 2+ cores, else the one engine found.
@@ -37,13 +42,19 @@ from .results import Property, PropertyResult
 
 #: seconds ABC may spend on a liveness property (G F p, AG AF p) in a race
 LIVENESS_BUDGET = 60.0
+#: on one core, seconds ABC goes first with (invariants: k-induction; liveness: lassos)
+SEQUENTIAL_BUDGET = {"invariant": 120.0, "liveness": 15.0}
+#: the cores one job may use (a campaign worker's share of its machine)
+JOB_CORES_ENV = "BTM_VERIFY_JOB_CORES"
 
 
 def cores() -> int:
     try:
-        return len(os.sched_getaffinity(0))
+        n = len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover (not Linux)
-        return os.cpu_count() or 1
+        n = os.cpu_count() or 1
+    share = os.environ.get(JOB_CORES_ENV, "")
+    return max(1, min(n, int(share))) if share.isdigit() else n
 
 
 class Portfolio(Engine):
@@ -67,9 +78,11 @@ class Portfolio(Engine):
         for prop in properties:
             prop = prop if isinstance(prop, Property) else Property(*prop)
             try:
-                if cores() < 2 or not problem.supports(prop.name):
+                if not problem.supports(prop.name):
                     r = self.bdd.check(problem.smv_path, [prop], method="auto", timeout=limit,
                                        memory_limit=memory_limit)[0]
+                elif cores() < 2:
+                    r = self.in_turn(problem, prop, limit, memory_limit)
                 else:
                     r = self.race(problem, prop, limit, memory_limit)
             except EngineError as exc:
@@ -79,27 +92,46 @@ class Portfolio(Engine):
                 on_progress(r)
         return results
 
+    def abc_within(self, problem, prop: Property, budget: float, timeout: float,
+                   memory_limit: int | None) -> PropertyResult:
+        """ABC's best method on `prop` for at most `budget` seconds: running out of a
+        budget shorter than the step's `timeout` is `unknown`, not a timeout."""
+        method = self.abc.auto_method(prop.kind)
+        try:
+            return self.abc.check_one(problem, prop, method, self.abc.effective_bound(method, None),
+                                      budget, memory_limit)
+        except EngineError as exc:
+            if budget < timeout and exc.message.startswith("timeout:"):  # its budget, not the step's
+                return PropertyResult(name=prop.name, kind=prop.kind, verdict="unknown",
+                                      engine=self.abc.name, method=method, seconds=budget,
+                                      message=f"no verdict within ABC's {budget:g} s budget")
+            raise
+
+    def bdd_side(self, problem, prop: Property, timeout: float, memory_limit: int | None) -> PropertyResult:
+        return self.bdd.check(problem.smv_path, [prop], method="bdd", timeout=timeout,
+                              memory_limit=memory_limit)[0]
+
+    def in_turn(self, problem, prop: Property, timeout: float, memory_limit: int | None) -> PropertyResult:
+        """One core: ABC within its sequential budget, then (no verdict) the BDD engine
+        for the rest of `timeout`."""
+        budget = min(SEQUENTIAL_BUDGET["invariant" if prop.kind == "invariant" else "liveness"], timeout / 2)
+        try:
+            first = self.abc_within(problem, prop, budget, timeout, memory_limit)
+            if first.verdict in ("holds", "violated"):
+                return replace(first, method=f"{first.method} (abc, in turn)")
+        except EngineError:  # ABC's fault leaves the property to the BDD engine
+            first = None
+        spent = first.seconds if first is not None else 0.0
+        res = self.bdd_side(problem, prop, max(1.0, timeout - spent), memory_limit)
+        return replace(res, method=f"{res.method} ({res.engine}, in turn)")
+
     def race(self, problem, prop: Property, timeout: float, memory_limit: int | None) -> PropertyResult:
         """Both engines on `prop`; the first verdict, the loser killed."""
         done: queue.Queue = queue.Queue()
-        method = self.abc.auto_method(prop.kind)
         budget = timeout if prop.kind == "invariant" else min(timeout, LIVENESS_BUDGET)
-
-        def abc_side() -> PropertyResult:
-            try:
-                return self.abc.check_one(problem, prop, method, self.abc.effective_bound(method, None),
-                                          budget, memory_limit)
-            except EngineError as exc:
-                if budget < timeout and exc.message.startswith("timeout:"):  # its budget, not the step's
-                    return PropertyResult(name=prop.name, kind=prop.kind, verdict="unknown",
-                                          engine=self.abc.name, method=method, seconds=budget,
-                                          message=f"no verdict within ABC's {budget:g} s budget")
-                raise
-
         sides = {
-            "bdd": lambda: self.bdd.check(problem.smv_path, [prop], method="bdd", timeout=timeout,
-                                          memory_limit=memory_limit)[0],
-            "abc": abc_side,
+            "bdd": lambda: self.bdd_side(problem, prop, timeout, memory_limit),
+            "abc": lambda: self.abc_within(problem, prop, budget, timeout, memory_limit),
         }
         if prop.kind != "invariant":
             problem.write(prop.name, os.devnull)  # build the liveness product before the race
