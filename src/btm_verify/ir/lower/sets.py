@@ -98,6 +98,25 @@ def clip_box(box: tuple, doms: list) -> list:
     return out
 
 
+def clip_boxes(boxes: list, doms: list) -> list:
+    """`clip_box` of every box, concatenated; the boxes as they are when each
+    distinct column is an interval inside its (dense integer) domain."""
+    if all(_inside((b[i] for b in boxes), d) for i, d in enumerate(doms)):
+        return list(boxes)
+    return [c for b in boxes for c in clip_box(b, doms)]
+
+
+def _inside(cols, d: Domain | None) -> bool:
+    """Every distinct column of `cols` is an interval (lo, hi) within d.lo..d.hi
+    (d dense integer, or None: any interval)."""
+    if d is not None and (d.lo is None or d.sparse is not None):
+        return False
+    for col in set(cols):
+        if col.__class__ is not tuple or (d is not None and (col[0] < d.lo or col[1] > d.hi)):
+            return False
+    return True
+
+
 def _clip_intervals(ivs: list, d: Domain) -> list:
     if not d.is_int:
         return [(v, v) for v in d.values if _is_int(v) and any(lo <= v <= hi for lo, hi in ivs)]
@@ -122,6 +141,7 @@ class _Diagram:
         self.nodes: list = [()]  # LEAF
         self.ids: dict = {(): LEAF}
         self.memo: dict = {}
+        self.unions: dict = {}  # frozenset of intervals -> node (`_union_node`)
 
     def intern(self, arms: list) -> int:
         node = tuple(arms)
@@ -175,14 +195,24 @@ class _Diagram:
         return arms
 
     def _int_arms(self, boxes: list) -> list:
+        """Arms of boxes whose first column is an interval: one per maximal run
+        of integers with one residual."""
+        if len(boxes[0]) == 2 and all(b[1].__class__ is tuple for b in boxes):
+            return self._runs(boxes, lambda b: b[1], self._union_node)  # residuals: plain intervals
         if len(boxes) == 1:
             b = boxes[0]
             return [(b[0], self.build([], [b[1:]]))]
+        return self._runs(boxes, lambda b: b[1:], lambda tails: self.build([], tails))
+
+    @staticmethod
+    def _runs(boxes: list, tail_of, child_of) -> list:
+        """Cut the first column at every box end; the boxes covering a piece
+        give `child_of([tail_of(b), ...])`; adjacent pieces with one child merge."""
         cuts = sorted({b[0][0] for b in boxes} | {b[0][1] + 1 for b in boxes})
         index = {c: i for i, c in enumerate(cuts)}
         cover: list = [[] for _ in cuts]
         for b in boxes:
-            tail = b[1:]
+            tail = tail_of(b)
             for i in range(index[b[0][0]], index[b[0][1] + 1]):
                 cover[i].append(tail)
         arms: list = []
@@ -190,12 +220,27 @@ class _Diagram:
             if not cover[i]:
                 continue
             lo, hi = cuts[i], cuts[i + 1] - 1
-            child = self.build([], cover[i])
+            child = child_of(cover[i])
             if arms and arms[-1][1] == child and arms[-1][0][1] + 1 == lo:
                 arms[-1] = ((arms[-1][0][0], hi), child)
             else:
                 arms.append(((lo, hi), child))
         return arms
+
+    def _union_node(self, intervals: list) -> int:
+        """The node of a set of integers given as intervals (lo, hi): its
+        maximal runs, each with the LEAF (what `build` gives for 1-tuples)."""
+        key = frozenset(intervals)
+        hit = self.unions.get(key)
+        if hit is None:
+            merged: list = []
+            for lo, hi in sorted(key):
+                if merged and lo <= merged[-1][1] + 1:
+                    merged[-1] = (merged[-1][0], max(merged[-1][1], hi))
+                else:
+                    merged.append((lo, hi))
+            hit = self.unions[key] = self.intern([(iv, LEAF) for iv in merged])
+        return hit
 
 
 def _allowed(d: Domain | None):
@@ -217,7 +262,7 @@ def set_formula(elems: list, points: list, boxes: list, doms: list, orders: list
     for i, a in enumerate(map(_allowed, doms)):
         if a is not None:
             points = [t for t in points if t[i] in a]
-    clipped = [c for b in boxes for c in clip_box(b, doms)]
+    clipped = clip_boxes(boxes, doms)
     if not points and not clipped:
         return FALSE
     if len(orders) > 1 and len(points) + len(clipped) >= TRY_ALL_BELOW:
@@ -234,7 +279,7 @@ def set_formula(elems: list, points: list, boxes: list, doms: list, orders: list
             pts, bxs = points, clipped
         dia = _Diagram()
         root = dia.build(pts, bxs)
-        f = _formula(dia, root, 0, es, ds, {})
+        f = _formula(dia, root, 0, es, ds, {}, {})
         if best is None or size(f) < size(best):
             best = f
     return best
@@ -251,14 +296,23 @@ def pick_order(points: list, boxes: list, orders: list) -> list:
     of the coordinates after them. An estimate: on the committed drone models
     (4-tuple sets of 2-55 k boxes) it names the order with the smallest
     formula every time; a wrong guess costs formula size, never meaning."""
+    counts: dict = {}  # (a, b) and (b, a) take as many combinations: counted once
+
     def spread(order: list) -> int:
-        k = min(2, len(order) - 1)
-        get = itemgetter(*order[:k]) if k > 1 else itemgetter(order[0])
-        return len({get(b) for b in boxes} | {get(point_box(t)) for t in points})
+        lead = order[:min(2, len(order) - 1)]
+        key = frozenset(lead)
+        if key not in counts:
+            get = itemgetter(*lead) if len(lead) > 1 else itemgetter(lead[0])
+            counts[key] = len({get(b) for b in boxes} | {get(point_box(t)) for t in points})
+        return counts[key]
     return min(orders, key=spread)
 
 
-def _formula(dia: _Diagram, nid: int, level: int, es: list, ds: list, memo: dict):
+def _formula(dia: _Diagram, nid: int, level: int, es: list, ds: list, memo: dict, tests: dict):
+    """``(es[level], ...) in node nid``: OR over the node's children of
+    ``es[level] in (pieces leading to it) & (the child's formula)``, children in
+    the order of their smallest piece. `memo`: (nid, level) -> formula;
+    `tests`: (level, pieces) -> `member` (many nodes repeat one set of pieces)."""
     key = (nid, level)
     hit = memo.get(key)
     if hit is not None:
@@ -271,11 +325,20 @@ def _formula(dia: _Diagram, nid: int, level: int, es: list, ds: list, memo: dict
     else:
         parts = []
         for child, pieces in sorted(groups.items(), key=lambda kv: min(sortkey(_piece_min(p)) for p in kv[1])):
-            sub = _formula(dia, child, level + 1, es, ds, memo)
-            parts.append(and_(member(es[level], pieces, ds[level]), sub))
+            sub = _formula(dia, child, level + 1, es, ds, memo, tests)
+            parts.append(and_(_member_at(level, pieces, es, ds, tests), sub))
         out = or_(*parts)
     memo[key] = out
     return out
+
+
+def _member_at(level: int, pieces: list, es: list, ds: list, tests: dict):
+    """`member(es[level], pieces, ds[level])`, once per distinct pieces."""
+    key = (level, tuple(pieces))
+    hit = tests.get(key)
+    if hit is None:
+        hit = tests[key] = member(es[level], pieces, ds[level])
+    return hit
 
 
 def _piece_min(p):
