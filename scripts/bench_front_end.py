@@ -5,10 +5,17 @@ timed separately.
 
     python scripts/bench_front_end.py                      # dense 30x30, 40x40, 50x50
     python scripts/bench_front_end.py --only 50 --family sparse --repeat 3
+    python scripts/bench_front_end.py --all                # all 18 grids (10..50, dense and sparse)
     python scripts/bench_front_end.py --models /tmp/old-models --only 50   # other model files
+    python scripts/bench_front_end.py --all --compare /tmp/old/src        # other code, same run
 
 Each model runs in a fresh process (so one model's caches do not help the
-next) and the best of --repeat runs is kept. Reported per phase: CPU seconds
+next) and the best of --repeat runs is kept. `--compare SRC` also runs the
+package found in SRC (a `src` folder of another checkout, put first on
+PYTHONPATH) on every model, right before this tree's (its `src`, also first
+on PYTHONPATH, whatever the installed package), so that the
+two rows of a model share the machine's load; rows are labelled `compare`
+and `this`. Reported per phase: CPU seconds
 of the process (time.process_time: less sensitive to other jobs on a shared
 machine than wall time, which is reported for the whole run), the .smv size,
 and the machine's 1-minute load average at the end of the run. `aiger` is the
@@ -22,6 +29,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -56,29 +64,45 @@ print(json.dumps({"load_check": c[1] - c[0], "monitors": c[2] - c[1], "lower": c
 PHASES = ("load_check", "monitors", "lower", "render", "total", "aiger", "wall", "load")
 
 
-def run_one(model: Path) -> dict:
-    p = subprocess.run([sys.executable, "-c", _CHILD, str(model)], capture_output=True, text=True, cwd=ROOT)
+def run_one(model: Path, src: Path | None = None) -> dict:
+    """The phases of one fresh process on `model` (the package in `src`, first on PYTHONPATH)."""
+    env = dict(os.environ)
+    if src is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(src), *filter(None, [env.get("PYTHONPATH")])])
+    p = subprocess.run([sys.executable, "-c", _CHILD, str(model)], capture_output=True, text=True, cwd=ROOT, env=env)
     if p.returncode != 0:
         raise SystemExit(f"{model}: failed\n{p.stderr.strip()}")
     return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def best_of(model: Path, repeat: int, src: Path | None) -> dict:
+    runs = [run_one(model, src) for _ in range(max(1, repeat))]
+    return min(runs, key=lambda r: r["total"])
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", type=int, action="append", help="grid size N (repeatable)")
     ap.add_argument("--family", default="dense", choices=("dense", "sparse"))
+    ap.add_argument("--all", action="store_true", help="all 18 grids: N = 10, 15, ..., 50, dense and sparse")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--models", type=Path, default=ROOT / "models", help="folder of the drone_NxN_FAMILY.bt files")
+    ap.add_argument("--compare", type=Path, metavar="SRC", help="also run the package in SRC (another tree's src/)")
     args = ap.parse_args()
-    sizes = args.only or [30, 40, 50]
+    if args.all:
+        grids = [(n, f) for n in range(10, 55, 5) for f in ("dense", "sparse")]
+    else:
+        grids = [(n, args.family) for n in (args.only or [30, 40, 50])]
+    codes = ([("compare", args.compare.resolve())] if args.compare else []) + [("this", ROOT / "src")]
     rows = []
-    for n in sizes:
-        model = args.models.resolve() / f"drone_{n}x{n}_{args.family}.bt"
-        runs = [run_one(model) for _ in range(max(1, args.repeat))]
-        best = min(runs, key=lambda r: r["total"])
-        rows.append({"model": model.name, **{k: round(best[k], 2) for k in PHASES}, "smv_bytes": best["smv_bytes"]})
-        print(f"{model.name:28} " + "  ".join(f"{k} {rows[-1][k]:6.2f}" for k in PHASES)
-              + f"  smv {best['smv_bytes']:,} B", flush=True)
+    for n, family in grids:
+        model = args.models.resolve() / f"drone_{n}x{n}_{family}.bt"
+        for label, src in codes:
+            best = best_of(model, args.repeat, src)
+            rows.append({"model": model.name, "code": label, **{k: round(best[k], 2) for k in PHASES},
+                         "smv_bytes": best["smv_bytes"]})
+            print(f"{model.name:28} {label:8} " + "  ".join(f"{k} {rows[-1][k]:6.2f}" for k in PHASES)
+                  + f"  smv {best['smv_bytes']:,} B", flush=True)
     out = ROOT / "bench_results"
     out.mkdir(exist_ok=True)
     with open(out / "front_end.csv", "w", newline="") as fh:
