@@ -1,6 +1,7 @@
 """Finding ABC: `engine status`, --engine by name and by path, --method ic3 without nuXmv."""
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -20,6 +21,12 @@ def test_engine_status_lists_abc_with_its_methods():
                          text=True, timeout=60, cwd=ROOT).stdout
     (line,) = [ln for ln in out.splitlines() if ln.strip().startswith("abc") or " abc " in ln[:10]]
     assert "found" in line and "pdr" in line and "bmc3" in line
+    (default,) = [ln for ln in out.splitlines() if ln.startswith("check without --engine/--method:")]
+    if len(os.sched_getaffinity(0)) >= 2:  # what check runs: the race of NuSMV and ABC
+        assert "portfolio nusmv 2.5.4 + abc" in default and "racing on" in default
+    named = subprocess.run([sys.executable, "-m", "btm_verify.cli", "engine", "status"], capture_output=True,
+                           text=True, timeout=60, cwd=ROOT, env=dict(os.environ, BTM_VERIFY_ENGINE="nusmv")).stdout
+    assert "check without --engine/--method: nusmv 2.5.4" in named
 
 
 def test_abc_by_name_and_by_path():
@@ -58,9 +65,10 @@ def crashing_drone():
 def test_every_abc_method_finds_the_confirmed_crash(crashing_drone, method):
     from btm_verify import api
     result = api.check(crashing_drone, ["safety"], engine=find_abc(), method=method, timeout=120)
-    rep = next(r for r in result.reports if r.result.name == "safety")  # after the lemma drone_free
-    assert result.fault is None and rep.result.verdict == "violated" and rep.result.method == method
-    assert rep.trace is not None and rep.trace.confirmed
+    lemma, rep = result.reports  # the lemma drone_free states safety's condition: safety takes its result
+    assert result.fault is None and lemma.result.verdict == "violated" and lemma.result.method == method
+    assert rep.result.verdict == "violated" and rep.result.method == "= lemma drone_free"
+    assert rep.trace is not None and rep.trace.confirmed and rep.trace.spec == "safety"
 
 
 def test_bmc3_within_too_small_a_bound_is_unknown():

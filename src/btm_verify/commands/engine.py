@@ -47,4 +47,10 @@ def status() -> int:
         print(f"no engine: {discovery.MISSING_HINT}")
         return 2
     print(f"using: {chosen.name} {chosen.version} ({chosen.path})")
+    from ..engines.abc import choose_engine
+    from ..engines.portfolio import cores
+
+    default = choose_engine(None, "auto", race=True)  # what `check` runs (docs/engines-abc.md)
+    print(f"check without --engine/--method: {default.name} {default.version}"
+          + (f", racing on {cores()} cores" if default.name == "portfolio" else ""))
     return 0
