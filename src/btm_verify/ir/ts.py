@@ -293,27 +293,33 @@ _FOLD = {name: o.fn for name, o in BINARY_IR.items()
 def refs(e: Expr) -> set:
     """Names of all symbols an expression reads."""
     out: set = set()
-    _refs(e, out)
+    _refs(e, out, set())
     return out
 
 
-def _refs(e, out):
+def _refs(e, out, seen):
+    """Add e's symbols to out; `seen`: ids of the compound nodes already walked
+    (a sub-expression shared by several parents is walked once)."""
     if isinstance(e, Ref):
         out.add(e.name)
-    elif isinstance(e, (Op, Temporal)):
+        return
+    if isinstance(e, Const) or id(e) in seen:
+        return
+    seen.add(id(e))
+    if isinstance(e, (Op, Temporal)):
         for a in e.args:
-            _refs(a, out)
+            _refs(a, out, seen)
     elif isinstance(e, Ite):
-        _refs(e.cond, out)
-        _refs(e.then, out)
-        _refs(e.other, out)
+        _refs(e.cond, out, seen)
+        _refs(e.then, out, seen)
+        _refs(e.other, out, seen)
     elif isinstance(e, Case):
         for c, v in e.arms:
-            _refs(c, out)
-            _refs(v, out)
-        _refs(e.default, out)
+            _refs(c, out, seen)
+            _refs(v, out, seen)
+        _refs(e.default, out, seen)
     elif isinstance(e, Member):
-        _refs(e.arg, out)
+        _refs(e.arg, out, seen)
 
 
 def size(e: Expr) -> int:
