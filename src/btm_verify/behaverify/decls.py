@@ -122,12 +122,15 @@ class Declarations:
 
     def variables(self) -> tuple[list, list, list]:
         """(blackboard lines, environment lines, define lines)."""
-        init_of = {}  # local variable -> its action's initial assign
+        init_of = {}  # (action, local variable) -> that action's initial assign
+        owners: dict = {}  # local variable -> the actions that declare it (each has its own copy)
         for a in self.data["action_nodes"]:
             for lv in a["local_variables"]:
-                self.locals_of[lv["_ref"]] = a["name"]
+                owners.setdefault(lv["_ref"], []).append(a["name"])
             for st in a["init_statements"]:
-                init_of[st["variable"]["_ref"]] = st
+                init_of[a["name"], st["variable"]["_ref"]] = st
+        # outside its actions (a spec) a local names its owner only when there is one (else `x node a`)
+        self.locals_of.update({ref: (names[0] if len(names) == 1 else None) for ref, names in owners.items()})
         bb, env, defs = [], [], []
         for v in self.data["variables"]:
             if v.get("model_as") == "NEURAL":
@@ -135,8 +138,12 @@ class Declarations:
             if v["model_as"] == "DEFINE":
                 self.define(v, defs)
                 continue
-            if v["var_type"] == "local" and v["name"] not in self.locals_of:
-                continue  # a local variable no node declares: nothing reads or writes it
+            if v["var_type"] == "local":  # one copy per action that declares it (none: nothing uses it)
+                for owner in owners.get(v["name"], []):
+                    self.node = owner
+                    self.var_decl(v, init_of.get((owner, v["name"]), v), bb)
+                self.node = None
+                continue
             into = env if v["var_type"] == "env" else bb
             self.var_decl(v, init_of.get(v["name"], v), into)
         return bb, env, defs

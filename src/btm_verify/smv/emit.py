@@ -18,6 +18,7 @@ import jinja2
 from ..errors import InternalError
 from ..ir.names import KEYWORDS
 from .fold import choice_set, fold_choices
+from .order import variable_order
 from ..ir.ts import (
     BoolT, Case, Const, EnumT, Expr, IntT, Ite, Member, Op, Ref, Temporal, TransitionSystem, infer,
 )
@@ -208,13 +209,38 @@ _GROUPS = ("state: what persists from one tick to the next", "choices used by th
 def _var_blocks(ts: TransitionSystem, removed) -> list[dict]:
     """The VAR blocks in declaration order (NuSMV's BDD order): the state
     variables, choices and pinned sub-expressions of no block in
-    `ts.var_blocks`, as three groups, then ts.var_blocks (ir/lower/order.py)."""
-    groups = (ts.state_vars, [c for c in ts.choices if c.name not in removed], ts.aux_vars)
+    `ts.var_blocks`, as three groups, then ts.var_blocks (ir/lower/order.py).
+    When NuSMV gets no order file either (smv/order.py: no comparisons between
+    state variables) each choice comes right after the variable it writes."""
+    choices = [c for c in ts.choices if c.name not in removed]
+    groups = (ts.state_vars, choices, ts.aux_vars)
     decl = {v.name: {"name": v.name, "type": type_str(v.type), "comment": v.comment} for g in groups for v in g}
     placed = {n for _, names in ts.var_blocks for n in names}
+    if not ts.var_blocks and choices and variable_order(ts) is None:
+        groups = (_beside_writes(ts, choices), [], ts.aux_vars)
+        heads = (_GROUPS[0] + "; each choice after the variable it writes", *_GROUPS[1:])
+        return [b for b in ({"comment": h, "vars": [decl[v.name] for v in g]} for h, g in zip(heads, groups))
+                if b["vars"]]
     out = [{"comment": h, "vars": [decl[v.name] for v in g if v.name not in placed]} for h, g in zip(_GROUPS, groups)]
     out += [{"comment": c, "vars": [decl[n] for n in names if n in decl]} for c, names in ts.var_blocks]
     return [b for b in out if b["vars"]]
+
+
+def _beside_writes(ts: TransitionSystem, choices) -> list:
+    """The state variables in order, each followed by the choices that write it (its next value
+    depends on them: the transition relation stays local in the BDD, as in BehaVerify's .smv where a
+    choice's stage VAR is declared next to the variable). Measured on the VMCAI BlueROV's `AG AX`:
+    4.5 s CPU against 45 s with the choices in a group of their own (docs/migrating-from-behaverify.md)."""
+    after: dict = {}
+    rest = []
+    for c in choices:
+        var = getattr(ts.provenance.get(c.name), "var", None)
+        (after.setdefault(var, []) if var is not None else rest).append(c)
+    out = []
+    for v in ts.state_vars:
+        out.append(v)
+        out += after.pop(v.name, [])
+    return out + [c for cs in after.values() for c in cs] + rest
 
 
 def _init_str(init) -> str:

@@ -73,12 +73,16 @@ def _users(ts) -> dict:
 
 
 def _is_pin(e, choice: str) -> bool:
-    """`rc | choice = CONST` (statements.py's pin of an unused choice)."""
+    """`rc | choice = CONST`, or `rc | !choice` for a boolean (statements.py's pin of an unused choice)."""
     if not (isinstance(e, Op) and e.op == "or"):
         return False
     hits = [a for a in e.args if choice in refs(a)]
-    return (len(hits) == 1 and isinstance(hits[0], Op) and hits[0].op in ("=", "==", "eq")
-            and Ref(choice) in hits[0].args and any(isinstance(x, Const) for x in hits[0].args))
+    if len(hits) != 1 or not isinstance(hits[0], Op):
+        return False
+    pin = hits[0]
+    if pin.op in ("not", "!") and pin.args == (Ref(choice),):
+        return True
+    return (pin.op in ("=", "==", "eq") and Ref(choice) in pin.args and any(isinstance(x, Const) for x in pin.args))
 
 
 def fold_choices(ts) -> Folded:
