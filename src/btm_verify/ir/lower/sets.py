@@ -183,13 +183,14 @@ class _Diagram:
         return arms
 
     def _box_arms(self, boxes: list) -> list:
-        ints = [b for b in boxes if isinstance(b[0], tuple)]
+        ints, others = [], []
+        for b in boxes:
+            (ints if b[0].__class__ is tuple else others).append(b)
         arms = self._int_arms(ints) if ints else []
         by_value: dict = {}
-        for b in boxes:
-            if not isinstance(b[0], tuple):
-                for v in b[0]:
-                    by_value.setdefault(v, []).append(b[1:])
+        for b in others:
+            for v in b[0]:
+                by_value.setdefault(v, []).append(b[1:])
         for v in sorted(by_value, key=sortkey):
             arms.append((v, self.build([], by_value[v])))
         return arms
@@ -197,24 +198,31 @@ class _Diagram:
     def _int_arms(self, boxes: list) -> list:
         """Arms of boxes whose first column is an interval: one per maximal run
         of integers with one residual."""
-        if len(boxes[0]) == 2 and all(b[1].__class__ is tuple for b in boxes):
-            return self._runs(boxes, lambda b: b[1], self._union_node)  # residuals: plain intervals
+        firsts = [b[0] for b in boxes]
+        if len(boxes[0]) == 2:
+            seconds = [b[1] for b in boxes]
+            if all(c.__class__ is tuple for c in seconds):  # residuals: plain intervals
+                return self._runs(firsts, seconds, self._union_node)
         if len(boxes) == 1:
             b = boxes[0]
             return [(b[0], self.build([], [b[1:]]))]
-        return self._runs(boxes, lambda b: b[1:], lambda tails: self.build([], tails))
+        return self._runs(firsts, [b[1:] for b in boxes], lambda tails: self.build([], tails))
 
     @staticmethod
-    def _runs(boxes: list, tail_of, child_of) -> list:
-        """Cut the first column at every box end; the boxes covering a piece
-        give `child_of([tail_of(b), ...])`; adjacent pieces with one child merge."""
-        cuts = sorted({b[0][0] for b in boxes} | {b[0][1] + 1 for b in boxes})
+    def _runs(firsts: list, tails: list, child_of) -> list:
+        """Cut the first columns (`firsts`, intervals) at every end; the tails
+        of the boxes covering a piece give `child_of([tail, ...])`; adjacent
+        pieces with one child merge."""
+        cuts = sorted({lo for lo, _ in firsts} | {hi + 1 for _, hi in firsts})
         index = {c: i for i, c in enumerate(cuts)}
         cover: list = [[] for _ in cuts]
-        for b in boxes:
-            tail = tail_of(b)
-            for i in range(index[b[0][0]], index[b[0][1] + 1]):
-                cover[i].append(tail)
+        for (lo, hi), tail in zip(firsts, tails):
+            a, z = index[lo], index[hi + 1]
+            if z == a + 1:
+                cover[a].append(tail)
+            else:
+                for i in range(a, z):
+                    cover[i].append(tail)
         arms: list = []
         for i in range(len(cuts) - 1):
             if not cover[i]:
