@@ -25,9 +25,10 @@ class MonitorOptions:
 
 def foreign_format(path) -> str | None:
     """Which importer reads `path`: "btcpp-xml" (.xml, btcpp/), "behaverify"
-    (.tree, behaverify/), or None for a .bt model. The one place that dispatches."""
+    (.tree, behaverify/; also an older BehaVerify's .behave dump, which the import explains),
+    or None for a .bt model. The one place that dispatches."""
     suffix = Path(str(path)).suffix.lower()
-    return {".xml": "btcpp-xml", ".tree": "behaverify"}.get(suffix)
+    return {".xml": "btcpp-xml", ".tree": "behaverify", ".behave": "behaverify"}.get(suffix)
 
 
 def load_model(path, without_monitors: Iterable[str] = (), spec_files: Iterable[str] = (),

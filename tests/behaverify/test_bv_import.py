@@ -255,3 +255,16 @@ def test_compare_script_agrees_on_a_fixture(behaverify, tmp_path):
     rows = list(csv.DictReader(out.open()))
     assert len(rows) == 10 and {x["agree"] for x in rows} == {"yes"}
     assert {x["ours"] for x in rows} == {"holds", "violated"}
+
+
+def test_older_behave_dump_is_explained(behaverify, tmp_path):
+    """An older BehaVerify's .behave file (its intermediate dump of nodes with SMV modules, e.g. the 2022
+    BlueROV's) is no model: the import says so at its first character and says what to write instead."""
+    dump = tmp_path / "rov.behave"
+    dump.write_text("\n{   'nodes': {   'Root': {   'category': 'composite',\n"
+                    "                    'children': ['probe'], 'type': 'sequence_without_memory'}}}\n")
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "btm-verify"), "import", str(dump)],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert r.stderr.startswith(f"{dump}:2:1: error: older BehaVerify syntax, a `.behave` dump")
+    assert "write the model as a 1.0.0 .tree" in r.stderr and "composite { NAME sequence" in r.stderr

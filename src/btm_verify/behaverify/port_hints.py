@@ -29,6 +29,11 @@ _COMMENT = re.compile(r"#\{.*?\}#", re.S)
 
 # (pattern, what, fix); the first match in the file wins
 _RULES = [
+    (re.compile(r"\{\s*'nodes'\s*:"), "a `.behave` dump (a Python dict of nodes with their generated SMV "
+     "modules: an older BehaVerify's intermediate output, not a model)",
+     "write the model as a 1.0.0 .tree: each 'composite' entry as `composite { NAME sequence|selector|parallel "
+     "policy success_on_all … children { … } }`, each 'decorator' as `decorator { NAME X_is_Y X … Y … child { … } }`, "
+     "each 'leaf' as a check or an action with its statements, the `_stage_k` variables as one variable each"),
     (re.compile(r"#comment#"), "the comment marker `#comment# … #end_comment#`",
      "write comments as `#{ … }#`"),
     (re.compile(r"\b(environment_statement|environment_variables|update_values)\b"),
