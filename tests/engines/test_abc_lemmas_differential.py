@@ -55,6 +55,7 @@ def test_lemma_verdicts_agree(seed, nusmv, abc):
     for engine, specs, method in ((nusmv, None, "auto"), (abc, invariants or lemma_names[:1], "kind")):
         result = api.check(lowered, specs=specs, engine=engine, method=method, timeout=60)
         assert result.fault is None, result.fault
+        rows = {rep.result.name: rep for rep in result.reports}
         for rep in result.reports:
             name = rep.result.name
             assert rep.result.verdict == expected[name], \
@@ -62,7 +63,10 @@ def test_lemma_verdicts_agree(seed, nusmv, abc):
             assert rep.result.kind == ("lemma" if name in lemma_names else model.specs[name].kind)
             if rep.result.verdict == "violated":
                 assert rep.trace is not None and rep.trace.confirmed
-            if engine is abc and name not in lemma_names:
+            restated = rep.result.method.removeprefix("= lemma ")  # the same condition as that lemma
+            if restated != rep.result.method:
+                assert model.specs[restated].lemma and rep.assumes == rows[restated].assumes
+            elif engine is abc and name not in lemma_names:
                 assert list(rep.assumes) == proved, f"seed {seed} {name}"
             if name in lemma_names:
                 assert rep.assumed == (expected[name] == "holds")

@@ -53,8 +53,8 @@ def test_one_case_per_spec_violation_is_a_failure_with_the_text_trace(tmp_path):
 
 def test_the_drone_crash_carries_the_grid_picture(tmp_path):
     out = tmp_path / "drone.xml"
-    assert main(["check", str(DRONE), "-q", "--spec", "safety", "--without-monitor", "collision",
-                 "--junit", str(out)]) == 1
+    assert main(["check", str(DRONE), "--engine", "nusmv", "-q", "--spec", "safety", "--without-monitor",
+                 "collision", "--junit", str(out)]) == 1  # NuSMV's counterexample (the race may pick ABC's)
     _, by_name = cases(out)
     (failure,) = by_name["safety"].result
     assert "final state x=2  y=4" in failure.message
