@@ -13,6 +13,8 @@ Plus the checker's located errors for BT.CPP nodes.
 """
 from __future__ import annotations
 
+import functools
+
 import pytest
 from randmodels import OracleCase, oracle_leaf, oracle_model
 from test_btcpp_oracle import TICKS, batch_model, run_btcpp, run_interpreter
@@ -44,15 +46,36 @@ def case(seed, root, *scripts):
     return OracleCase(seed, TICKS, oracle_model(root, TICKS, f"k{seed}"), merged)
 
 
+def observed(ss: list):
+    """A node's statuses in one tick as the facts write them: None (not ticked),
+    the status (ticked once), or the tuple of statuses (ticked again in the tick)."""
+    return None if not ss else ss[0] if len(ss) == 1 else tuple(ss)
+
+
 def cases():
-    """(name, case, facts {(tick, node): status}, source, on_btcpp): BT.CPP's kinds
-    (the issue's surprises), then Nav2's."""
+    """(name, case, facts {(tick, node): observed statuses}, source, on_btcpp):
+    BT.CPP's kinds (the issue's surprises), then Nav2's."""
     out = []
     BT = REF + "behaviortree_cpp/"
     a, sa = leaf("c1_a", S)
     out.append(("repeat3_running_running_success", case(1, bt("c1_rep", "Repeat", [a], num_cycles=3), sa),
                 {(0, "c1_rep"): R, (1, "c1_rep"): R, (2, "c1_rep"): S, (3, "c1_rep"): R},
                 BT + "src/decorators/repeat_node.cpp:56 (wake-up: return RUNNING)", True))
+    a, sa = leaf("c8_a", R, S)
+    out.append(("repeat_loops_in_the_tick_after_a_running_child", case(8, bt("c8_rep", "Repeat", [a], num_cycles=3), sa),
+                {(0, "c8_a"): R, (0, "c8_rep"): R, (1, "c8_a"): (S, S), (1, "c8_rep"): R, (2, "c8_a"): S,
+                 (2, "c8_rep"): S},
+                BT + "src/decorators/repeat_node.cpp:47,58 (prev_status RUNNING: the loop goes on; then IDLE: "
+                "wake-up)", True))
+    a, sa = leaf("c9_a", R, S)
+    out.append(("repeat_finishes_in_the_second_run", case(9, bt("c9_rep", "Repeat", [a], num_cycles=2), sa),
+                {(1, "c9_a"): (S, S), (1, "c9_rep"): S, (2, "c9_a"): S, (2, "c9_rep"): R},
+                BT + "src/decorators/repeat_node.cpp:51 (do_loop false: the loop ends, SUCCESS)", True))
+    a, sa = leaf("c10_a", R, F, F)
+    r = bt("c10_retry", "RetryUntilSuccessful", [a], num_attempts=3)
+    out.append(("retry_loops_in_the_tick_after_a_running_child", case(10, r, sa),
+                {(1, "c10_a"): (F, F), (1, "c10_retry"): R, (2, "c10_a"): F, (2, "c10_retry"): F},
+                BT + "src/decorators/retry_node.cpp:66,73 (the loop goes on after a running child)", True))
     a, sa = leaf("c2_a", S)
     b, sb = leaf("c2_b", F, F, S)
     swm = bt("c2_swm", "SequenceWithMemory", [a, b])
@@ -115,9 +138,17 @@ def nav2_cases():
     main, sm = leaf("n3_main", F)
     rec, sr = leaf("n3_rec", S)
     rn = bt("n3_rn", "RecoveryNode", [main, rec], number_of_retries=1)
-    out.append(("recovery_succeeding_at_once_retries_main_next_tick", case(13, rn, sm, sr),
-                {(0, "n3_rn"): R, (0, "n3_rec"): S, (1, "n3_main"): F, (1, "n3_rn"): F, (1, "n3_rec"): None},
-                NAV + "control/recovery_node.cpp:42 (BT.CPP loops in the same tick; here: next tick)", False))
+    out.append(("recovery_succeeding_retries_main_in_the_same_tick", case(13, rn, sm, sr),
+                {(0, "n3_main"): (F, F), (0, "n3_rec"): S, (0, "n3_rn"): F, (1, "n3_main"): (F, F)},
+                NAV + "control/recovery_node.cpp:42,100 (the while loop: main again in the same tick)", False))
+    main, sm = leaf("n8_main", F, F, F, S)
+    rec, sr = leaf("n8_rec", S)
+    rn = bt("n8_rn", "RecoveryNode", [main, rec], number_of_retries=3)
+    out.append(("recovery_with_more_retries_goes_on_at_the_next_tick", case(18, rn, sm, sr),
+                {(0, "n8_main"): F, (0, "n8_rec"): S, (0, "n8_rn"): R, (2, "n8_rn"): R, (3, "n8_main"): S,
+                 (3, "n8_rec"): None, (3, "n8_rn"): S},
+                "docs/btcpp-semantics.md (the model's one deviation: number_of_retries > 1 cuts the loop; "
+                "BT.CPP: recovery_node.cpp:42 loops)", False))
     main, sm = leaf("n7_main", F)
     once, so = leaf("n7_o", R, S)  # the recovery: R, S, then skipped (RunOnce), at t == 3 a leaf: S
     late, sl = leaf("n7_late", S)
@@ -158,17 +189,16 @@ CASES = cases()
 @pytest.mark.parametrize("name,case,facts,source,on_btcpp", CASES, ids=[c[0] for c in CASES])
 def test_case_facts(name, case, facts, source, on_btcpp):
     got = run_interpreter(case)
-    assert {k: got[k[0]][k[1]] for k in facts} == facts, f"interpreter vs {source}"
+    assert {k: observed(got[k[0]][k[1]]) for k in facts} == facts, f"interpreter vs {source}"
     if on_btcpp:
-        want, double = run_btcpp(case)
-        assert double is None
-        assert {k: want[k[0]][k[1]] for k in facts} == facts, f"real BT.CPP vs {source}"
+        want = run_btcpp(case)
+        assert {k: observed(want[k[0]][k[1]]) for k in facts} == facts, f"real BT.CPP vs {source}"
         assert got == want
 
 
 @pytest.mark.engine
 def test_cases_on_nusmv(nusmv, tmp_path):
-    batch = [(c, run_interpreter(c), TICKS) for _, c, _, _, _ in CASES]
+    batch = [(c, run_interpreter(c)) for _, c, _, _, _ in CASES]
     ts = lower(batch_model(batch), {})
     smv = tmp_path / "kinds.smv"
     smv.write_text(render(ts))
@@ -224,7 +254,7 @@ action Goal { g := any; return if g then success else failure }
 action D { d := any; return d }
 action D2 { d2 := any; return d2 }
 action Back { e := any; return e }
-tree RecoveryNode(number_of_retries: 2) Root {
+tree RecoveryNode(number_of_retries: 1) Root {
   PipelineSequence Pipe { Main; RecoveryNode(number_of_retries: 1) Inner { Clear; D } }
   ReactiveFallback Recover { Goal; RoundRobin(wrap_around: true) Rr { D2; Back } }
 }
@@ -233,7 +263,18 @@ spec recovery_branch_only_after_failure = invariant active(Recover) -> (failure(
 spec never_fails = invariant not failure(Root)
 spec clear_and_d_never_both = invariant not (active(Clear) and active(D))
 spec rr_one_child_when_first_succeeds = invariant success(D2) -> not active(Back)
+spec root_fails_after_a_child_failed = invariant failure(Root) -> (failure(Pipe) or failure(Recover))
 """
+
+
+@functools.lru_cache(maxsize=1)
+def _cycle_verdicts() -> dict:
+    """The interpreter's exhaustive verdicts on CYCLE (once for both engines)."""
+    from btm_verify.interp import Interpreter, check_invariant
+    model = loads(CYCLE, "t.bt")
+    interp = Interpreter(model, {})
+    return {name: "holds" if check_invariant(interp, spec.expr) is None else "violated"
+            for name, spec in model.specs.items()}
 
 
 @pytest.mark.engine
@@ -241,15 +282,13 @@ spec rr_one_child_when_first_succeeds = invariant success(D2) -> not active(Back
 def test_out_of_order_children_that_write(engine):
     from btm_verify import api
     from btm_verify.engines.discovery import find_engine
-    from btm_verify.interp import Interpreter, check_invariant
 
     model = loads(CYCLE, "t.bt")
     res = api.check(model, engine=find_engine(engine))
     assert res.fault is None, res.fault
-    interp = Interpreter(model, {})
     for r in res.reports:
         spec = model.specs[r.result.name]
-        want = "holds" if check_invariant(interp, spec.expr) is None else "violated"
+        want = _cycle_verdicts()[spec.name]
         assert r.result.verdict == want, (engine, spec.name)
         if want == "violated":
             assert r.trace is not None and r.trace.confirmed, (engine, spec.name)

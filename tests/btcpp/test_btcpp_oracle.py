@@ -13,8 +13,15 @@ script, run on:
 2. the interpreter (interp/), on the same tree as a model whose leaves read
    the tick counter `t`;
 3. NuSMV, through the IR lowering, many trees batched into one model (as in
-   test_pytrees_oracle.py): every node's status in every tick must be
+   test_pytrees_oracle.py): every node's statuses in every tick must be
    BT.CPP's.
+
+A node may be ticked more than once in one BT.CPP tick (Repeat/Retry over a
+child that completes after running; RecoveryNode, not in the wheel, has its
+own cases in test_btcpp_kinds.py): per tick and node the probe records the
+list of statuses in order; the interpreter must give the same list (its
+runs), NuSMV the same set (a status atom holds iff some run returned it).
+Every tree is compared over all its ticks.
 
 The probes are BT.CPP decorators, so a probed node's status is reset to IDLE
 right after it completes (DecoratorNode::executeTick). For a leaf that is
@@ -25,9 +32,6 @@ old status without running user code (action_node.cpp). For other nodes it
 only matters for `isStatusActive(status())` reads (Sequence's and
 Fallback's skipped-children count), which parents reset anyway.
 
-BT.CPP ticks a node twice in one tick only where the docs say btm-verify
-does not (Repeat/Retry over a child that completes after running): such a
-tick ends the comparison of that tree, and the count of those is bounded.
 """
 from __future__ import annotations
 
@@ -134,10 +138,11 @@ def _xml_value(v):
 
 
 class Run:
-    """One BT.CPP run: per tick, node id -> status (None: not ticked)."""
+    """One BT.CPP run: per tick, node id -> the statuses it returned, in order
+    ([]: not ticked)."""
 
     def __init__(self, case: OracleCase):
-        self.case, self.k, self.ticks, self.double = case, 0, [], None
+        self.case, self.k, self.ticks = case, 0, []
         f = bt.BehaviorTreeFactory()
         f.register_simple_decorator("Probe", self._probe)
         for leaf in case.scripts:
@@ -150,10 +155,7 @@ class Run:
         self.ids = [n.id for n in case.model.nodes()]
 
     def _record(self, nid, status):
-        cur = self.ticks[-1]
-        if cur[nid] is not None and self.double is None:
-            self.double = self.k  # BT.CPP ticked this node twice in tick k
-        cur[nid] = status
+        self.ticks[-1][nid].append(status)
 
     def _probe(self, status, node):
         self._record(node.name(), FROM_BT[status])
@@ -170,30 +172,32 @@ class Run:
         for k in range(self.case.ticks):
             self.k = k
             self.tree.root_blackboard().set_string("t", str(k))
-            self.ticks.append(dict.fromkeys(self.ids))
+            self.ticks.append({i: [] for i in self.ids})
             self.tree.tick_exactly_once()
         return self.ticks
 
 
-def run_btcpp(case):
-    r = Run(case)
-    out = r.run()
-    return out, r.double
+def run_btcpp(case) -> list[dict]:
+    return Run(case).run()
 
 
 def run_interpreter(case) -> list[dict]:
+    """Per tick: node id -> its statuses in the order of its runs."""
     it = Interpreter(case.model, {})
     state = next(iter(it.initial_states()))
     out = []
     for _ in range(case.ticks):
         r = it.tick(state, {c: False for c in it.choice_domains()})
-        out.append(dict(r.statuses))
+        tick = {n.id: [] for n in case.model.nodes()}
+        for (nid, _run), s in r.runs.items():
+            tick[nid].append(s)
+        out.append(tick)
         state = r.next_state
     return out
 
 
-def _diff(case, got, want, upto):
-    for k in range(upto):
+def _diff(case, got, want):
+    for k in range(case.ticks):
         bad = {i: (got[k][i], want[k][i]) for i in want[k] if got[k][i] != want[k][i]}
         if bad:
             return f"seed {case.seed} tick {k}: (ours, BT.CPP) {bad}\nscripts {case.scripts}"
@@ -201,41 +205,32 @@ def _diff(case, got, want, upto):
 
 
 CASES = [make_case(s) for s in range(N_TREES)]
-
-
-def _expected():
-    out = []
-    for case in CASES:
-        want, double = run_btcpp(case)
-        out.append((case, want, TICKS if double is None else double))
-    return out
-
-
-EXPECTED = _expected()
+EXPECTED = [(case, run_btcpp(case)) for case in CASES]
 
 
 def test_interpreter_equals_btcpp_on_random_trees():
-    node_ticks, kinds, full = 0, set(), 0
-    for case, want, upto in EXPECTED:
+    node_ticks, kinds, twice = 0, set(), 0
+    for case, want in EXPECTED:
         got = run_interpreter(case)
-        assert _diff(case, got, want, upto) is None, _diff(case, got, want, upto)
-        node_ticks += sum(s is not None for tick in want[:upto] for s in tick.values())
+        assert _diff(case, got, want) is None, _diff(case, got, want)
+        node_ticks += sum(len(s) for tick in want for s in tick.values())
         kinds |= {n.bt for n in case.model.nodes() if isinstance(n, m.BtNode)}
-        full += upto == TICKS
+        twice += any(len(s) > 1 for tick in want for s in tick.values())
     assert kinds == set(KINDS), set(KINDS) - kinds
     assert node_ticks > 8_000, node_ticks
-    assert full >= 0.9 * N_TREES, f"only {full} trees compared over all ticks"
+    assert twice >= 5, f"only {twice} trees tick a node twice in one tick"
 
 
 def test_statuses_of_every_kind_are_seen():
     """The trees exercise the kinds: each BT.CPP kind returns each status it can."""
     seen = set()
-    for case, want, upto in EXPECTED:
+    for case, want in EXPECTED:
         nodes = {n.id: n for n in case.model.nodes()}
-        for tick in want[:upto]:
-            for i, s in tick.items():
-                if s is not None and isinstance(nodes[i], m.BtNode):
-                    seen.add((nodes[i].bt, s))
+        for tick in want:
+            for i, ss in tick.items():
+                for s in ss:
+                    if isinstance(nodes[i], m.BtNode):
+                        seen.add((nodes[i].bt, s))
     for kind in ("Sequence", "Fallback", "ReactiveSequence", "Parallel", "SequenceWithMemory"):
         assert {(kind, S), (kind, F), (kind, R)} <= seen, kind
     assert ("RunOnce", K) in seen and ("Fallback", K) in seen
@@ -246,11 +241,18 @@ def test_statuses_of_every_kind_are_seen():
 BATCH = 5  # NuSMV time grows faster than the batch (BDDs): 5 trees a run keeps each run about a second
 
 
-def observation_spec(name, case, expected, upto) -> m.Spec:
-    """Invariant: in the state with t == k (k < upto), every node has BT.CPP's status of tick k."""
+def observation_spec(name, case, expected) -> m.Spec:
+    """Invariant: in the state with t == k, every node returned exactly BT.CPP's statuses of tick k
+    (each of them, and no other; none: not active)."""
     t = m.Var("t", m.IntType(0, case.ticks))
-    parts = [binop("implies", binop("==", t, lit(k)), conjunction([status_atom(i, s) for i, s in expected[k].items()]))
-             for k in range(upto)]
+
+    def exactly(i, ss):
+        if not ss:
+            return status_atom(i, None)
+        return conjunction([status_atom(i, s) if s in ss else m.Unary("not", status_atom(i, s), m.BOOL)
+                            for s in (S, F, R, K)])
+    parts = [binop("implies", binop("==", t, lit(k)), conjunction([exactly(i, ss) for i, ss in expected[k].items()]))
+             for k in range(case.ticks)]
     return m.Spec(name, "invariant", conjunction(parts))
 
 
@@ -258,15 +260,15 @@ def batch_model(batch) -> m.Model:
     """The trees of `batch` under one parallel, each wrapped so that it never stops
     (the wrappers pass skipped on; the parallel then returns running)."""
     kids, specs = [], []
-    for case, want, upto in batch:
+    for case, want in batch:
         inner = m.Force(f"w{case.seed}s", f"w{case.seed}s", case.model.root, "success", "running")
         kids.append(m.Force(f"w{case.seed}f", f"w{case.seed}f", inner, "failure", "running"))
-        specs.append(observation_spec(f"tree{case.seed}", case, want, upto))
-    case0, want0, upto0 = batch[0]
+        specs.append(observation_spec(f"tree{case.seed}", case, want))
+    case0, want0 = batch[0]
     flipped = [dict(x) for x in want0]
     rid = case0.model.root.id
-    flipped[0][rid] = next(s for s in (S, F, R, K) if s != flipped[0][rid])
-    specs.append(observation_spec("control", case0, flipped, upto0))  # NuSMV must find this one false
+    flipped[0][rid] = [next(s for s in (S, F, R, K) if s not in flipped[0][rid])]
+    specs.append(observation_spec("control", case0, flipped))  # NuSMV must find this one false
     root = m.Parallel("oracle_root", "oracle_root", tuple(kids), "success_on_all", False)
     return oracle_model(root, TICKS, "btcpp_batch", specs)
 

@@ -12,10 +12,15 @@ Conventions (the interpreter's, see interpreter.py):
   halt() leaves. BT.CPP calls halt() only on RUNNING nodes.
 * WhileDoElse returns running while its condition runs without halting a
   running branch: that branch is `freeze`d (memory kept, not ticked).
-* Every node is ticked at most once per tick. Where BT.CPP would tick a child
-  a second time in the same tick (RecoveryNode after a recovery that
-  succeeds at once; Repeat/Retry after a running child completes), the node
-  returns running and the child is ticked at the next tick (documented).
+* Where BT.CPP ticks a child again in the same tick, so does this: Repeat /
+  RetryUntilSuccessful after a child that was running and now completes
+  (the loop goes on: a second run, which returns running by the wake-up
+  rule if it completes at once with work left), and RecoveryNode after a
+  recovery that succeeds (main again, and so on while retries remain; for
+  number_of_retries > RECOVERY_LOOP the loop is cut, see max_runs).
+  `rerun` ticks the k-th run (k >= 2) of a child as run "@<node>.<k>": its
+  leaves' choices are named `<choice>@<node>.<k>` (`run_suffixes`), and it
+  starts from the memory its last run left (halted as BT.CPP halts).
 * Time, goals and paths are choices: `<id>.open` (gates), `<id>.elapsed`
   (Delay), `<id>.fired` (Timeout), each False/True per tick.
 """
@@ -38,6 +43,51 @@ def choice_name(n: m.BtNode) -> str | None:
     return f"{n.id}.{word}" if word else None
 
 
+# RecoveryNode's loop goes on in the same tick (as BT.CPP) for number_of_retries
+# <= RECOVERY_LOOP: main twice, the recovery once. With more retries the model
+# cuts the loop after one run of each child (running; it goes on at the next
+# tick): each further run is a copy of the child's subtree in the lowering, and
+# for Nav2's root RecoveryNode (6 retries, the whole navigation subtree) one
+# copy already costs 0.1 -> 18 s CPU on NuSMV (docs/btcpp-semantics.md).
+RECOVERY_LOOP = 1
+
+
+def max_runs(n: m.BtNode, i: int) -> int:
+    """How often n can tick its child i in one tick (BT.CPP's loops; RecoveryNode cut, above)."""
+    if n.bt in ("Repeat", "RetryUntilSuccessful"):
+        c = n.port("num_cycles" if n.bt == "Repeat" else "num_attempts")
+        return 2 if c == -1 or c >= 2 else 1
+    if n.bt == "RecoveryNode":  # main N+1 times, the recovery N times (retry_count_ <= N)
+        retries = n.port("number_of_retries")
+        return retries + (1 if i == 0 else 0) if retries <= RECOVERY_LOOP else 1
+    return 1
+
+
+def run_name(n: m.BtNode, k: int) -> str:
+    """The name of the k-th run (k >= 2) of a child of n in one tick."""
+    return f"@{n.id}.{k}"
+
+
+def run_suffixes(root) -> dict:
+    """node id -> the runs it can have in one tick ("" first, then the
+    re-runs of enclosing Repeat/Retry/RecoveryNode children, outermost first)."""
+    out = {}
+
+    def visit(x, runs):
+        out[x.id] = runs
+        for i, c in enumerate(m.children(x)):
+            more = max_runs(x, i) if isinstance(x, m.BtNode) else 1
+            visit(c, [r + s for r in runs for s in [""] + [run_name(x, k) for k in range(2, more + 1)]])
+    visit(root, [""])
+    return out
+
+
+def rerun(ip, n: m.BtNode, i: int, k: int, t, mem) -> str:
+    """Child i of n ticked for the k-th time in this tick (k = 1: an ordinary tick)."""
+    c = n.children[i]
+    return ip._node(c, t, mem) if k == 1 else ip._rerun(c, run_name(n, k), t, mem)
+
+
 # ---------------------------------------------------------------------- memory
 
 def default(n: m.BtNode):
@@ -46,7 +96,7 @@ def default(n: m.BtNode):
     if b in ("Sequence", "Fallback", "IfThenElse", "PipelineSequence", "PersistentSequence", "Delay"):
         return 0
     if b in ("Repeat", "RetryUntilSuccessful"):
-        return 0
+        return (0, False)  # (count, child running: its prev_status is RUNNING, not IDLE)
     if b == "SequenceWithMemory":
         return (0, False)
     if b in ("Parallel", "ParallelAll"):
@@ -75,7 +125,7 @@ def domain(n: m.BtNode) -> tuple:
         return (0, 1, 2)
     if b in ("Repeat", "RetryUntilSuccessful"):
         c = n.port("num_cycles" if b == "Repeat" else "num_attempts")
-        return tuple(range(max(c, 1)))
+        return tuple((i, r) for i in range(max(c, 1)) for r in (False, True))
     if b == "SequenceWithMemory":
         return tuple((i, r) for i in range(k) for r in (False, True))
     if b in ("Parallel", "ParallelAll"):
@@ -297,23 +347,35 @@ def _decorator(ip, n, t, mem):
 
 
 def _counter(ip, n, t, mem):
-    """Repeat (num_cycles) and RetryUntilSuccessful (num_attempts): after each
-    counted child result with work left: running; -1 = forever; halt resets."""
+    """Repeat (num_cycles) and RetryUntilSuccessful (num_attempts),
+    repeat_node.cpp / retry_node.cpp: a counted child result with work left
+    returns running if the child had been IDLE (the wake-up rule,
+    prev_status == IDLE), else the loop ticks the child again at once (its
+    prev_status is IDLE then, so at most two runs); -1 = forever; halt
+    resets; skipped keeps the count."""
     repeat = n.bt == "Repeat"
     limit = n.port("num_cycles" if repeat else "num_attempts")
     counted, other = (S, F) if repeat else (F, S)
     if limit == 0:
-        _set(t, n, 0)
+        _set(t, n, default(n))
         return counted  # do_loop is false: the child is not ticked
-    s = ip._node(n.children[0], t, mem)
-    c = mem[n.id]
-    if s == counted:
-        if limit != -1 and c + 1 >= limit:
-            _set(t, n, 0)
+    c, running = mem[n.id]
+    for k in (1, 2):
+        s = rerun(ip, n, 0, k, t, mem)
+        if s != counted:
+            break
+        c = c + 1 if limit != -1 else 0
+        if limit != -1 and c >= limit:
+            _set(t, n, default(n))
             return counted
-        _set(t, n, c + 1 if limit != -1 else 0)
-        return R
-    _set(t, n, 0 if s == other else c)
+        if not running:  # requiresWakeUp() && prev_status == IDLE && do_loop
+            _set(t, n, (c, False))
+            return R
+        running = False  # resetChild(): the next run starts IDLE
+    if s == R:
+        _set(t, n, (c, True))
+    else:
+        _set(t, n, default(n) if s == other else (c, False))
     return s
 
 
@@ -410,53 +472,48 @@ def _pipeline(ip, n, t, mem):
 
 
 def _recovery(ip, n, t, mem):
-    """RecoveryNode { main; recovery }: main fails → recovery; recovery
-    succeeds → retry main (up to number_of_retries); a skipped recovery is
-    failure without halt(): the retry count is kept for the next run."""
+    """RecoveryNode { main; recovery } (recovery_node.cpp's while loop, all
+    in one tick): main fails → recovery; recovery succeeds → retry count+1
+    and main again at once, while retry_count_ < number_of_retries (cut
+    after one run of each child when number_of_retries > RECOVERY_LOOP:
+    running, the loop goes on at the next tick); a skipped recovery is
+    failure without halt(): the count is kept."""
     idx, rc, _ = mem[n.id]
     limit = n.port("number_of_retries")
-    main, rec = n.children
-    if idx == 0:
-        s = ip._node(main, t, mem)
-        if s == R:
-            _set(t, n, (0, rc, False))
+    runs = [0, 0]
+
+    def tick_child(i):
+        runs[i] += 1
+        return rerun(ip, n, i, runs[i], t, mem)
+
+    while rc <= limit:
+        if runs[idx] == max_runs(n, idx):  # cut: child idx goes on at the next tick
+            _set(t, n, (idx, rc, False))
             return R
-        if s != F or rc >= limit:
-            _set(t, n, default(n))
-            return s
-        return _recover(ip, n, t, mem, rc, main_ticked=True)
-    return _recover(ip, n, t, mem, rc, main_ticked=False)
-
-
-def _recover(ip, n, t, mem, rc, main_ticked):
-    main, rec = n.children
-    limit = n.port("number_of_retries")
-    s = ip._node(rec, t, mem)
-    if s == R:
-        _set(t, n, (1, rc, False))
-        return R
-    if s == K:  # recovery_node.cpp: index reset, haltChild(1), no halt(): retry_count_ kept
-        _set(t, n, (0, rc, rc > 0))
-        return F
-    if s == F:
-        _set(t, n, default(n))
-        return F
-    rc += 1  # the recovery succeeded: retry main
-    if rc > limit:
-        _set(t, n, default(n))
-        return F
-    if main_ticked:  # BT.CPP ticks main again in this tick; here at the next one
-        _set(t, n, (0, rc, False))
-        return R
-    s = ip._node(main, t, mem)
-    if s == R:
-        _set(t, n, (0, rc, False))
-        return R
-    if s != F or rc >= limit:
-        _set(t, n, default(n))
-        return s
-    _set(t, n, (1, rc, False))  # BT.CPP ticks the recovery again in this tick; here at the next one
-    return R
+        if idx == 0:
+            s = tick_child(0)
+            if s == R:
+                _set(t, n, (0, rc, False))
+                return R
+            if s != F or rc >= limit:
+                _set(t, n, default(n))
+                return s
+            idx = 1
+            if runs[1] == max_runs(n, 1):
+                _set(t, n, (1, rc, False))
+                return R
+        s = tick_child(1)
+        if s == R:
+            _set(t, n, (1, rc, False))
+            return R
+        if s == K:  # index reset, haltChild(1), no halt(): retry_count_ kept
+            _set(t, n, (0, rc, rc > 0))
+            return F
+        if s == F:
+            break
+        rc, idx = rc + 1, 0  # the recovery succeeded: main again in this tick
+    _set(t, n, default(n))
+    return F
 
 
 def _round_robin(ip, n, t, mem):
@@ -520,7 +577,7 @@ def _nonblocking(ip, n, t, mem):
 
 
 def _choice(t, n) -> bool:
-    name = choice_name(n)
+    name = choice_name(n) + t.run
     v = t.choices[name]
     t.used[name] = v
     return bool(v)

@@ -99,7 +99,11 @@ class TickResult:
     * ``stages``: variable -> tuple of its stages in this tick, the pre-tick
       value first, then one entry per write (SSA x₀, x₁, …);
     * ``choices``: the choices that were read (name -> value);
-    * ``ticked``: False iff the prerequisite was false.
+    * ``ticked``: False iff the prerequisite was false;
+    * ``runs``: (node id, run) -> status, one entry per time the node was
+      ticked (run "" the first; a BT.CPP Repeat/Retry/RecoveryNode that ticks
+      its child again in the same tick names that run "@<node>.<k>",
+      interp/btcpp.py); ``statuses`` holds each node's last status.
     """
 
     statuses: dict
@@ -108,6 +112,14 @@ class TickResult:
     stages: dict = field(default_factory=dict)
     choices: dict = field(default_factory=dict)
     ticked: bool = True
+    runs: dict = field(default_factory=dict)
+
+    def returned(self) -> dict:
+        """node id -> frozenset of the statuses it returned in this tick (all runs)."""
+        out: dict = {}
+        for (nid, _), s in self.runs.items():
+            out.setdefault(nid, set()).add(s)
+        return {k: frozenset(v) for k, v in out.items()}
 
     def writes(self) -> list[Write]:
         return [e for e in self.events if isinstance(e, Write)]

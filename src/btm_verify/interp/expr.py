@@ -118,7 +118,9 @@ class _Compiler(ExprVisitor):
         def node_status(vals, sts):
             if sts is None:
                 raise InternalError("node-status atom evaluated without a tick")
-            s = sts.get(node)
+            s = sts.get(node)  # a status, or the frozenset of the statuses of all its runs
+            if isinstance(s, frozenset):
+                return bool(s) if status == ACTIVE else status in s
             return s is not None if status == ACTIVE else s == status
         return node_status
 

@@ -86,7 +86,7 @@ class _Tick:
     """The working data of one tick."""
 
     __slots__ = ("values", "stages", "events", "statuses", "new_mem", "mon", "choices",
-                 "used", "status", "frozen")
+                 "used", "status", "frozen", "run", "runs")
 
     def __init__(self, state: State, choices, statuses):
         self.values = state.values_dict()
@@ -99,6 +99,8 @@ class _Tick:
         self.used = {}
         self.status = None  # the current action's decided status
         self.frozen = set()  # BT.CPP: nodes left running, untouched, by a running parent (btcpp.py)
+        self.run = ""  # the run being ticked: "" first, "@<node>.<k>" re-runs in this tick (btcpp.rerun)
+        self.runs = {}  # (node id, run) -> status
 
 
 class Interpreter:
@@ -152,6 +154,7 @@ class Interpreter:
         for n in self.nodes:
             if isinstance(n, m.BtNode) and btcpp.choice_name(n):
                 self._choice_domains[btcpp.choice_name(n)] = (False, True)
+        self._choice_domains.update(self._rerun_choices(model))
         self.monitor_names = tuple(used_monitors)
         self._atoms = {
             name: tuple((p, self._fn(e)) for p, e in model.monitors[name].atoms.items())
@@ -160,6 +163,24 @@ class Interpreter:
         self._prereq = self._fn(model.prerequisite) if model.prerequisite is not None else None
 
     # ------------------------------------------------------------------ structure
+
+    def _rerun_choices(self, model) -> dict:
+        """The choices of the runs after the first of a child that BT.CPP ticks
+        again in the same tick: the choice's name followed by the run."""
+        owner = {}
+        for x in self.nodes:
+            if isinstance(x, m.Action):
+                for s in m.statements(x.body):
+                    if isinstance(s, (m.Choose, m.ChooseExpr)):
+                        owner.setdefault(x.id, []).append(s.choice)
+            elif isinstance(x, m.BtNode) and btcpp.choice_name(x):
+                owner.setdefault(x.id, []).append(btcpp.choice_name(x))
+        out = {}
+        for nid, runs in btcpp.run_suffixes(model.root).items():
+            for c in owner.get(nid, ()):
+                for r in runs[1:]:
+                    out[c + r] = self._choice_domains[c]
+        return out
 
     def _depths(self, node, d):
         self.depth[node.id] = d
@@ -297,7 +318,9 @@ class Interpreter:
         return bool(self.evaluate(expr, state, tick_result))
 
     def evaluate(self, expr: m.Expr, state: State, tick_result: TickResult | None = None):
-        sts = tick_result.statuses if tick_result is not None else None
+        sts = None
+        if tick_result is not None:  # status atoms: some run of the node in this tick returned it
+            sts = tick_result.returned() if tick_result.runs else tick_result.statuses
         wanted = self._stage_keys(expr)
         vals = state._d
         if wanted:
@@ -356,18 +379,7 @@ class Interpreter:
         t.status = None
         self._body(self.model.environment, None, t)
 
-        new_mem = []
-        for n in self.memory_nodes:
-            if n.id in t.new_mem:
-                new_mem.append((n.id, t.new_mem[n.id]))
-            elif isinstance(n, m.BtNode):  # not ticked (or halted): BT.CPP's halt()
-                new_mem.append((n.id, btcpp.not_ticked(n, mem[n.id])))
-            elif isinstance(n, m.OneShot):
-                new_mem.append((n.id, mem[n.id]))
-            else:
-                new_mem.append((n.id, self._mem_default[n.id]))
-        keep = btcpp.parked(self.memory_nodes, dict(new_mem))  # left running under PathLongerOnApproach
-        new_mem = [(k, mem[k] if k in keep else v) for k, v in new_mem]
+        new_mem = self._memory_after(self.memory_nodes, t, mem)
         nxt = State(
             tuple((k, t.values[k]) for k in self.var_names),
             tuple(new_mem),
@@ -380,7 +392,41 @@ class Interpreter:
             stages={k: tuple(v) for k, v in t.stages.items()},
             choices=dict(t.used),
             ticked=ticked,
+            runs=dict(t.runs),
         )
+
+    def _memory_after(self, nodes, t: _Tick, mem: dict) -> list:
+        """(id, memory) of the memory-bearing `nodes` after a run (a tick, or a
+        child's run that BT.CPP follows by another in the same tick)."""
+        new_mem = []
+        for n in nodes:
+            if n.id in t.new_mem:
+                new_mem.append((n.id, t.new_mem[n.id]))
+            elif isinstance(n, m.BtNode):  # not ticked (or halted): BT.CPP's halt()
+                new_mem.append((n.id, btcpp.not_ticked(n, mem[n.id])))
+            elif isinstance(n, m.OneShot):
+                new_mem.append((n.id, mem[n.id]))
+            else:
+                new_mem.append((n.id, self._mem_default[n.id]))
+        keep = btcpp.parked(nodes, dict(new_mem))  # left running under PathLongerOnApproach
+        return [(k, mem[k] if k in keep else v) for k, v in new_mem]
+
+    def _rerun(self, child: m.Node, run: str, t: _Tick, mem: dict) -> str:
+        """Tick `child` again in this tick (BT.CPP's Repeat/Retry/RecoveryNode
+        loop): its last run completed, so its subtree is settled first
+        (halted where BT.CPP halts, `mem` updated in place: the new run reads
+        it), then ticked as run `t.run + run`."""
+        self._drop_stopped(child, t, False)
+        inside = [x for x in m.walk(child) if x.id in self._mem_default]
+        for k, v in self._memory_after(inside, t, mem):
+            mem[k] = v
+            t.new_mem.pop(k, None)
+        t.frozen -= {x.id for x in m.walk(child)}
+        saved, t.run = t.run, t.run + run
+        try:
+            return self._node(child, t, mem)
+        finally:
+            t.run = saved
 
     # ------------------------------------------------------------------ nodes
 
@@ -408,6 +454,7 @@ class Interpreter:
         t.events.append(NodeEnter(node.id, d))
         s = self._status(node, t, mem)
         t.statuses[node.id] = s
+        t.runs[(node.id, t.run)] = s
         t.events.append(NodeExit(node.id, s, d))
         return s
 
@@ -516,18 +563,20 @@ class Interpreter:
             if isinstance(s, m.Assign):
                 self._write(t, s.var, self._fn(s.expr)(t.values, None), node, s)
             elif isinstance(s, m.Choose):
-                v = t.choices[s.choice]
+                name = s.choice + t.run
+                v = t.choices[name]
                 if v not in s.values:
-                    raise BtmError(f"choice {s.choice!r}: {v!r} is not one of {list(s.values)}")
-                t.used[s.choice] = v
-                t.events.append(Choice(s.choice, v, node, s.id))
+                    raise BtmError(f"choice {name!r}: {v!r} is not one of {list(s.values)}")
+                t.used[name] = v
+                t.events.append(Choice(name, v, node, s.id))
                 self._write(t, s.var, v, node, s)
             elif isinstance(s, m.ChooseExpr):
-                k = t.choices[s.choice]
+                name = s.choice + t.run
+                k = t.choices[name]
                 if k not in range(len(s.options)):
-                    raise BtmError(f"choice {s.choice!r}: {k!r} is not an option index 0..{len(s.options) - 1}")
-                t.used[s.choice] = k
-                t.events.append(Choice(s.choice, k, node, s.id))
+                    raise BtmError(f"choice {name!r}: {k!r} is not an option index 0..{len(s.options) - 1}")
+                t.used[name] = k
+                t.events.append(Choice(name, k, node, s.id))
                 self._write(t, s.var, self._fn(s.options[k])(t.values, None), node, s)
             elif isinstance(s, m.If):
                 branch = s.then if self._fn(s.cond)(t.values, None) else s.other

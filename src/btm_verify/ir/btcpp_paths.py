@@ -27,7 +27,7 @@ class Path:
     mem: object  # memory value before the tick (None: the node has none)
     choice: object  # the choice's value, None if the tick did not read it
     case: object  # Switch: the variable's value (a case, or OTHER); else None
-    steps: tuple  # ((child index, status), ...) in tick order
+    steps: tuple  # ((child index, status), ...) in tick order (a child ticked again in the tick: again)
     status: str
     new_mem: object  # memory after the tick (as the tick leaves it)
     frozen: tuple  # child indices left running untouched (WhileDoElse)
@@ -51,6 +51,9 @@ class _Ip:
         self.steps.append((i, s))
         return s
 
+    def _rerun(self, child, _run, t, mem):  # a re-run of a child in the same tick: one more step
+        return self._node(child, t, mem)
+
     def _fn(self, _expr):
         return lambda values, statuses: self.case
 
@@ -58,6 +61,7 @@ class _Ip:
 class _T:
     def __init__(self, choices):
         self.new_mem, self.choices, self.used, self.frozen, self.values = {}, choices, {}, set(), {}
+        self.run = ""
 
 
 def paths(n: M.BtNode, poss: dict) -> list[Path]:

@@ -27,6 +27,11 @@ kind          meaning                                              fields set
               'oneshot'); '..._next' symbols are definitions of
               the next value
 'aux'         everything else (conditions, table lookups, atoms)   detail
+
+`run`: "" for the tick's first run of the node (statement, choice); a
+BT.CPP Repeat/Retry/RecoveryNode that ticks a child again in the same tick
+lowers that child's subtree once more per run, each symbol with its run
+("@<node>.<k>", interp/btcpp.run_name; nested runs concatenated).
 """
 from __future__ import annotations
 
@@ -45,6 +50,7 @@ class Provenance:
     stage: int | None = None
     detail: str | None = None
     decode_map: tuple = ()  # ((smv_symbol, model_value), ...) where they differ
+    run: str = ""  # the run of the node in the tick ("" the first; see above)
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -59,8 +65,8 @@ class Provenance:
         return value
 
     def to_json(self) -> dict:
-        d = {k: getattr(self, k) for k in ("kind", "var", "node", "stmt", "monitor", "stage", "detail")}
-        d = {k: v for k, v in d.items() if v is not None}
+        d = {k: getattr(self, k) for k in ("kind", "var", "node", "stmt", "monitor", "stage", "detail", "run")}
+        d = {k: v for k, v in d.items() if v is not None and v != ""}
         if self.decode_map:
             d["decode_map"] = [list(p) for p in self.decode_map]
         return d

@@ -12,7 +12,8 @@ tick i's definitions (statuses, stages, monitor steps). So:
 """
 from __future__ import annotations
 
-from ..dsl.model import MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
+from ..dsl.model import BtNode, MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
+from ..interp.btcpp import max_runs, run_name
 from ..errors import EngineError
 from ..ltl.formula import atoms
 from ..ir.ts import domain
@@ -42,13 +43,13 @@ class _State:
             if p.kind == "var":
                 self.values[p.var] = v
             elif p.kind == "choice":
-                choices[p.detail] = (p.stmt, v)
+                choices[p.detail] = ((p.stmt, p.run), v)
             elif p.kind == "active":
-                self.active[p.node] = bool(v)
+                self.active[(p.node, p.run)] = bool(v)
             elif p.kind == "status":
-                self.status[p.node] = v
+                self.status[(p.node, p.run)] = v
             elif p.kind == "stage" and p.stage is not None:
-                self.stages.setdefault(p.var, []).append((p.stage, p.stmt, p.node, v))
+                self.stages.setdefault(p.var, []).append((p.stage, p.stmt, (p.node, p.run), v))
             elif p.kind == "verdict" and p.stmt is not None:
                 self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})["verdict"] = v
             elif p.kind == "monitor_state":
@@ -59,7 +60,7 @@ class _State:
                     step = self.steps.setdefault(p.stmt, {"monitor": p.monitor, "node": p.node})
                     self._put(step, key[0], key, v)
             elif p.kind == "aux" and p.detail == "ran" and p.stmt is not None:
-                self.ran[p.stmt] = bool(v)
+                self.ran[(p.stmt, p.run)] = bool(v)
         # a choice whose statement did not run is pinned to some value: not part of the tick
         self.choices = {c: v for c, (stmt, v) in choices.items() if self.ran.get(stmt, True)}
 
@@ -74,17 +75,26 @@ class _State:
                 target[slot].add(key[-1])
 
 
+def rerun_count(node, i: int) -> int:
+    return max_runs(node, i) if isinstance(node, BtNode) else 1
+
+
 def _nodes(model, st: _State) -> list[NodeRun]:
+    """The runs of the nodes in tick order: pre-order, and the runs of a child
+    that a BT.CPP loop ticks again in the tick after its first (RecoveryNode:
+    main, recovery, main again, ...)."""
     out = []
 
-    def visit(node, depth):
-        if not st.active.get(node.id, False):
+    def visit(node, depth, run):
+        if not st.active.get((node.id, run), False):
             return
-        out.append(NodeRun(node.id, node.name, node.kind, depth, st.status.get(node.id)))
-        for c in children(node):
-            visit(c, depth + 1)
+        out.append(NodeRun(node.id, node.name, node.kind, depth, st.status.get((node.id, run)), run))
+        kids = children(node)
+        more = [rerun_count(node, i) for i in range(len(kids))]
+        for k, i in sorted((k, i) for i in range(len(kids)) for k in range(1, more[i] + 1)):
+            visit(kids[i], depth + 1, run + (run_name(node, k) if k > 1 else ""))
 
-    visit(model.root, 0)
+    visit(model.root, 0, "")
     return out
 
 
@@ -97,18 +107,18 @@ def _writes(st: _State, order: dict) -> list[Write]:
     out = []
     for var, stages in st.stages.items():
         prev = st.values.get(var)
-        for _, stmt, node, value in sorted(stages, key=lambda s: s[0]):
+        for _, stmt, (node, run), value in sorted(stages, key=lambda s: s[0]):
             if value != prev:
-                out.append(Write(var, prev, value, node or "environment", stmt, order.get(stmt, 0)))
+                out.append(Write(var, prev, value, node or "environment", stmt, order.get(stmt, 0), run or ""))
             prev = value
-    return sorted(out, key=lambda w: w.order)
+    return sorted(out, key=lambda w: (w.run.count("@"), w.order))
 
 
 def _monitor_uses(model, st: _State, order: dict) -> list[MonitorUse]:
     """The monitor statements that ran in this tick, in statement order."""
     out, current = [], dict(st.monitor_pre)
     for s in model.statements():
-        if not (isinstance(s, MonitorStmt) and s.id in st.steps and st.ran.get(s.id)):
+        if not (isinstance(s, MonitorStmt) and s.id in st.steps and st.ran.get((s.id, ""))):
             continue
         step = st.steps[s.id]
         before = current.get(s.monitor)
@@ -154,12 +164,12 @@ def _fill_folded(ts, folded, raw_states, states) -> None:
                 value = pv.decode(nxt[f.var])
             else:
                 value = pc.decode(domain(ctypes[f.choice])[0])
-            if st.ran.get(pc.stmt, True):
+            if st.ran.get((pc.stmt, pc.run), True):
                 st.choices[pc.detail] = value
             for d in f.defines:
                 pd = ts.provenance.get(d)
                 if pd is not None and pd.kind == "stage" and pd.stage is not None:
-                    st.stages.setdefault(pd.var, []).append((pd.stage, pd.stmt, pd.node, value))
+                    st.stages.setdefault(pd.var, []).append((pd.stage, pd.stmt, (pd.node, pd.run), value))
 
 
 def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
@@ -195,7 +205,7 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
     for i in range(n_ticks):
         st = states[i]
         nodes = _nodes(model, st)
-        ticks.append(Tick(i, st.values, st.choices, ticked=st.active.get(model.root.id, True),
+        ticks.append(Tick(i, st.values, st.choices, ticked=st.active.get((model.root.id, ""), True),
                           nodes=nodes, writes=_writes(st, order),
                           monitors=_monitor_uses(model, st, order)))
     return TickTrace(model.name, model.file, spec.name, spec.kind, result.verdict, ticks, final,

@@ -55,8 +55,8 @@ def confirm(model, monitors, trace: TickTrace) -> None:
         if values != tick.state:
             _mismatch(trace, tick.index, "state before the tick", tick.state, _diff(tick.state, values))
         result = interp.tick(state, _choices(interp, tick.choices))
-        ran = {n.id: n.status for n in tick.nodes}
-        got = {k: v for k, v in result.statuses.items() if v is not None}
+        ran = {(n.id, n.run): n.status for n in tick.nodes}  # every run of every node (BT.CPP re-runs)
+        got = dict(result.runs)
         if ran != got:
             _mismatch(trace, tick.index, "node statuses", ran, got)
         verdicts = [(m.stmt, m.verdict) for m in tick.monitors]

@@ -76,9 +76,9 @@ def render_tick(tick: Tick, loop_start: int | None) -> Text:
         text.append(assignments(tick.state) + "\n")
     if not tick.ticked:
         text.append("  (prerequisite false: the tree is not ticked)\n", style="dim")
-    writes_by_node: dict[str, list] = {}
+    writes_by_node: dict = {}
     for w in tick.writes:
-        writes_by_node.setdefault(w.node, []).append(w)
+        writes_by_node.setdefault((w.node, w.run), []).append(w)
     monitors_by_node: dict[str, list] = {}
     for m in tick.monitors:
         monitors_by_node.setdefault(m.node, []).append(m)
@@ -90,13 +90,15 @@ def render_tick(tick: Tick, loop_start: int | None) -> Text:
         text.append(f"  {run.kind}", style="dim")
         if run.name != run.id:
             text.append(f" [{run.id}]", style="dim")
+        if run.run:
+            text.append(f"  again in this tick ({run.run[1:].replace('@', ', ')})", style="dim")
         text.append("\n")
-        steps = monitors_by_node.pop(run.id, []) + writes_by_node.pop(run.id, [])
+        steps = (monitors_by_node.pop(run.id, []) if not run.run else []) + writes_by_node.pop((run.id, run.run), [])
         for step in sorted(steps, key=lambda e: e.order):
             text.append(f"{pad}    ")
             text.append_text(step_text(step))
             text.append("\n")
-    for node, writes in writes_by_node.items():  # environment update and other writers
+    for (node, _), writes in writes_by_node.items():  # environment update and other writers
         for w in writes:
             text.append(f"  {node}: {w.var}: {fmt(w.old)} → {fmt(w.new)}\n", style="blue")
     return text

@@ -217,10 +217,11 @@ def _tick(t: _Shape) -> Tick:
         index=t.get("index", int), state=t.mapping("state"), choices=t.mapping("choices"),
         ticked=t.get("ticked", bool, True),
         nodes=[NodeRun(id=n.get("id", str), name=n.get("name", str), kind=n.get("kind", str),
-                       depth=_depth(n), status=n.get("status", str)) for n in t.objects("nodes")],
+                       depth=_depth(n), status=n.get("status", str), run=n.get("run", str, ""))
+               for n in t.objects("nodes")],
         writes=[Write(var=w.get("var", str), old=_value(w, "old"), new=_value(w, "new"),
                       node=w.get("node", (str, type(None))), stmt=w.get("stmt", str),
-                      order=w.get("order", int, 0)) for w in t.objects("writes")],
+                      order=w.get("order", int, 0), run=w.get("run", str, "")) for w in t.objects("writes")],
         monitors=[MonitorUse(monitor=m.get("monitor", str), mode=m.get("mode", str),
                              node=m.get("node", (str, type(None))), stmt=m.get("stmt", str),
                              before=_value(m, "before"), after=_value(m, "after"),

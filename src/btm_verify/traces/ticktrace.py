@@ -3,7 +3,8 @@
 A `TickTrace` is a list of `Tick`s. Tick i starts in `state` (the blackboard and
 environment values before the tick), uses `choices` (every `any` statement's
 and the environment's choice), runs `nodes` in execution order (pre-order,
-each with its depth and status), performs `writes` and `monitors` steps, and
+each with its depth and status; a node that a BT.CPP Repeat/Retry/RecoveryNode
+ticks again in the same tick appears once per run, `run` naming it), performs `writes` and `monitors` steps, and
 ends in the next tick's `state` (or in `final_state` after the last tick).
 For a lasso, `loop_start` is the tick the trace returns to after its last
 tick: the state after the last tick equals `ticks[loop_start].state`.
@@ -23,6 +24,7 @@ class NodeRun:
     kind: str
     depth: int
     status: str  # success | failure | running
+    run: str = ""  # "" the node's first run in the tick; "@<node>.<k>": ticked again by a BT.CPP loop
 
 
 @dataclass
@@ -33,6 +35,7 @@ class Write:
     node: str
     stmt: str
     order: int = 0  # position of `stmt` in the model: writes and monitor steps interleave by it
+    run: str = ""  # the run of `node` that wrote (NodeRun.run)
 
 
 @dataclass

@@ -76,7 +76,7 @@ class _Lowerer(Stages, Symbols, Expressions, Nodes, BtCpp, Statements, Monitors,
         self.specs(env)
         self.materialize()
         if self.opts.subtree_order and has_btcpp(model.root):
-            self.ts.var_blocks = subtree_blocks(self.ts, model.root, getattr(self, "_bt_owner", {}))
+            self.ts.var_blocks = subtree_blocks(self.ts, model, getattr(self, "_bt_owner", {}))
         self.ts.defines = topo(self.ts.defines)
         return self.ts
 

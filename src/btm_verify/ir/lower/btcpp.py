@@ -26,7 +26,7 @@ from ...interp import btcpp as B
 from .. import analysis
 from ..btcpp_paths import OTHER, paths
 from ..provenance import Provenance
-from ..ts import BOOL, FALSE, AuxVar, ChoiceVar, Const, Define, IntT, Ref, and_, eq, not_, or_, refs
+from ..ts import BOOL, FALSE, TRUE, AuxVar, ChoiceVar, Const, Define, IntT, Ref, and_, eq, not_, or_, refs
 from .nodes import case
 
 S, F, R, K = "success", "failure", "running", "skipped"
@@ -38,28 +38,34 @@ class BtCpp:
 
     _bt_frozen: dict = {}  # node id -> "left running untouched" condition (replaced per lowering)
     _bt_aliases: dict = {}
-    _bt_owner: dict = {}  # status alias -> the child it names (ir/lower/order.py groups it there)
+    _bt_owner: dict = {}  # status alias -> (the child it names, its run): ir/lower/order.py groups it there
 
     def _btcpp(self, n: M.BtNode, A, env, alive, below):
         if "_bt_aliases" not in self.__dict__:
             self._bt_frozen, self._bt_aliases, self._bt_owner = {}, {}, {}
+            self._bt_mem_vars, self._bt_mem_cur, self._bt_guard = {}, {}, TRUE
         table = paths(n, self.poss)
+        occ = {p: _occurrences(p.steps) for p in table}
         dom = B.domain(n) if B.default(n) is not None else None
-        mem = None
+        mem = old = None
         if dom is not None and len({p.mem for p in table}) > 1:
-            mem = self.state_var(f"bt_{n.id}", IntT(0, len(dom) - 1), (dom.index(B.default(n)),),
-                                 Provenance("memory", node=n.id, detail="btcpp"),
-                                 comment=f"{n.bt} {n.name}: memory (index into its values)")
+            mem = self._bt_mem_var(n, dom)
+            old = self._bt_mem_cur.get(n.id, Ref(mem.name))  # a re-run: what the last run left
+        guard = self._bt_guard
         ch = self._bt_choice(n) if any(p.choice is not None for p in table) else None
         var = self.expr(n.var, env) if n.var is not None else None
         if n.bt in _REORDERING:
             self._bt_check_order(n)
-        st_of = self._bt_status_refs(n)
+        # the runs of the children in tick order: (k, child), k-th time the child is ticked in this tick
+        keys = sorted({(k, i) for p in table for (i, _), k in zip(p.steps, occ[p])}
+                      | {(1, j) for j in range(len(n.children))})
+        copy_st: dict = {}
+        st_of = self._bt_status_refs(n, keys, copy_st)
 
         def base(p):
             parts = [A]
             if mem is not None:
-                parts.append(eq(Ref(mem.name), Const(dom.index(p.mem))))
+                parts.append(eq(old, Const(dom.index(p.mem))))
             if p.choice is not None:
                 parts.append(Ref(ch) if p.choice else not_(Ref(ch)))
             if p.case is not None:
@@ -67,40 +73,77 @@ class BtCpp:
             return parts
 
         def cond(p, upto):
-            return and_(*base(p), *[eq(st_of(i), Const(s)) for i, s in p.steps[:upto]])
+            return and_(*base(p), *[eq(st_of(i, k), Const(s)) for (i, s), k in zip(p.steps[:upto], occ[p])])
 
-        for j, c in enumerate(n.children):
-            frozen_here = self._bt_frozen_children(j, table, cond, below)
-            if n.bt == "PathLongerOnApproach":  # succeeded, child left running: kept until n is ticked open
-                idle = and_(not_(A), eq(Ref(mem.name), Const(dom.index(2))))
-                frozen_here = {0: or_(idle, *[cond(p, len(p.steps)) for p in table if 0 in p.frozen])}
+        for k, j in keys:
+            c = n.children[j]
             prefixes = {}
             for p in table:
-                for q, (i, _) in enumerate(p.steps):
-                    if i == j:
+                for q, ((i, _), kk) in enumerate(zip(p.steps, occ[p])):
+                    if i == j and kk == k:
                         prefixes.setdefault((p.mem, p.choice, p.case, p.steps[:q]), cond(p, q))
             act = or_(*prefixes.values()) if prefixes else FALSE
-            saved = dict(self._bt_frozen)
-            if j in frozen_here:
-                for x in M.walk(c):
-                    self._bt_frozen[x.id] = or_(self._bt_frozen.get(x.id, FALSE), frozen_here[j])
-            env = self.node(c, act, env, below)
-            self._bt_frozen = saved if j in frozen_here else self._bt_frozen
-        self._bt_alias_statuses(n)
+            if k > 1:
+                env = self._bt_rerun(n, c, k, act, env, below)
+            else:
+                env = self._bt_first_run(n, j, c, act, env, below, (A, table, cond, old, dom))
+            copy_st[(j, k)] = self.ts.nodes[c.id][0]
+        self._bt_alias_statuses(n, copy_st)
         status = case([(cond(p, len(p.steps)), Const(p.status)) for p in table], Const(table[-1].status))
         if mem is not None:
-            self._after_status.append(lambda: self._bt_latch(n, mem, dom, table, cond, alive))
+            self._after_status.append(lambda: self._bt_latch(n, mem, old, dom, table, cond, alive, guard))
         return status, env
+
+    def _bt_first_run(self, n, j, c, act, env, below, ctx):
+        """Lower child j's first run in the tick (with WhileDoElse's / PathLongerOnApproach's
+        "left running untouched" condition on its subtree)."""
+        A, table, cond, old, dom = ctx
+        frozen_here = self._bt_frozen_children(j, table, cond, below)
+        if n.bt == "PathLongerOnApproach":  # succeeded, child left running: kept until n is ticked open
+            idle = and_(not_(A), eq(old, Const(dom.index(2))))
+            frozen_here = {0: or_(idle, *[cond(p, len(p.steps)) for p in table if 0 in p.frozen])}
+        saved = dict(self._bt_frozen)
+        if j in frozen_here:
+            for x in M.walk(c):
+                self._bt_frozen[x.id] = or_(self._bt_frozen.get(x.id, FALSE), frozen_here[j])
+        env = self.node(c, act, env, below)
+        if j in frozen_here:
+            self._bt_frozen = saved
+        return env
+
+    def _bt_rerun(self, n, c, k, act, env, below):
+        """Lower the k-th run (k >= 2) of child c in this tick (BT.CPP's loop in
+        Repeat, RetryUntilSuccessful, RecoveryNode): c's subtree once more, with
+        run name `@<n>.<k>` on its symbols and choices, reading the stages and
+        the memory its last run left; memory changes only if this run happens."""
+        run = self._bt_run + B.run_name(n, k)
+        go = Ref(self.define(f"go_{c.id}", act, BOOL, Provenance("aux", node=c.id, detail="rerun", run=run),
+                             comment=f"{c.id} ticked again in this tick by {n.bt} {n.name} (run {run})"))
+        saved = self._bt_run, self._bt_guard
+        self._bt_run, self._bt_guard = run, go
+        try:
+            return self.node(c, go, env, below)
+        finally:
+            self._bt_run, self._bt_guard = saved
 
     # ------------------------------------------------------------------ parts
 
     def _bt_choice(self, n) -> str:
-        word = B.choice_name(n)
+        word, run = B.choice_name(n), self._bt_run
         name = self.namer.fresh(f"btch_{n.id}")
         self.ts.choices.append(ChoiceVar(name, BOOL, f"{n.bt} {n.name}: {word.split('.')[-1]} (time/goal)"))
         self.types[name] = BOOL
-        self.prov[name] = Provenance("choice", node=n.id, detail=word)
+        self.prov[name] = Provenance("choice", node=n.id, detail=word + run, run=run)
         return name
+
+    def _bt_mem_var(self, n, dom):
+        """n's memory VAR (one for all runs of n in a tick)."""
+        if n.id not in self._bt_mem_vars:
+            self._bt_mem_vars[n.id] = self.state_var(
+                f"bt_{n.id}", IntT(0, len(dom) - 1), (dom.index(B.default(n)),),
+                Provenance("memory", node=n.id, detail="btcpp"),
+                comment=f"{n.bt} {n.name}: memory (index into its values)")
+        return self._bt_mem_vars[n.id]
 
     def _bt_case(self, n, var, value):
         cases = [n.port(f"case_{i}") for i in range(1, B.switch_cases(n.bt) + 1)]
@@ -111,32 +154,35 @@ class BtCpp:
     def _bt_val(self, v):
         return self.ts.symbol_names.get(v, v) if isinstance(v, str) else v
 
-    def _bt_status_refs(self, n):
-        """Child index -> its status expression (aliases where children may be
-        ticked out of index order: forward references)."""
+    def _bt_status_refs(self, n, keys, copy_st):
+        """(child index, run k) -> its status expression (`copy_st`: the status
+        define of each lowered run; aliases where children may be ticked out of
+        index order: forward references)."""
         if n.bt not in _REORDERING:
-            return lambda i: self._st(n.children[i])
-        names = [self.namer.fresh(f"bst_{c.id}") for c in n.children]
+            return lambda i, k: self._sref(copy_st[(i, k)])
+        names = {(i, k): self.namer.fresh(f"bst_{n.children[i].id}" + (f"_{k}" if k > 1 else ""))
+                 for k, i in keys}
         self._bt_aliases[n.id] = names
-        return lambda i: Ref(names[i])
+        return lambda i, k: Ref(names[(i, k)])
 
-    def _bt_alias_statuses(self, n):
+    def _bt_alias_statuses(self, n, copy_st):
         """Define the aliases. A child's status can read its own activity (its
         writes are guarded by it), which reads a sibling's alias in another
         tick order: such a define cycle is cut by making the alias a VAR pinned
         by an INVAR (AuxVar). The memory fixes the order, so the equations have
         exactly one solution."""
-        names = self._bt_aliases.pop(n.id, ())
-        sts = {name: self.ts.nodes[c.id][0] for name, c in zip(names, n.children)}
-        for name, c in zip(names, n.children):
-            self._bt_owner[name] = c.id
+        names = self._bt_aliases.pop(n.id, {})
+        sts = {name: copy_st[key] for key, name in names.items()}
+        for (i, k), name in names.items():
+            c = n.children[i]
+            self._bt_owner[name] = (c.id, self._bt_run + (B.run_name(n, k) if k > 1 else ""))
             typ, comment = self.types[sts[name]], f"status of {c.id} (for {n.id})"
             if self._bt_reaches(sts[name], name, sts):
-                self.ts.aux_vars.append(AuxVar(name, typ, self._st(c), comment))  # name is fresh already
+                self.ts.aux_vars.append(AuxVar(name, typ, self._sref(sts[name]), comment))  # name is fresh already
                 self.types[name] = typ
                 sts.pop(name)  # a VAR: the cycle stops here
                 continue
-            d = Define(name, typ, self._st(c), comment)
+            d = Define(name, typ, self._sref(sts[name]), comment)
             self.ts.defines.append(d)
             self.def_by_name[name] = d
             self.types[name] = d.type
@@ -177,9 +223,10 @@ class BtCpp:
                                    f"{n.bt} may tick its children out of order; the lowering needs "
                                    "children that do not read what a sibling writes")
 
-    def _bt_latch(self, n, mem, dom, table, cond, alive):
+    def _bt_latch(self, n, mem, old, dom, table, cond, alive, guard):
+        """n's memory after this run of n: `old` before it; under a re-run
+        (`guard`: that run happens) unchanged if the run does not happen."""
         st = self._st(n)
-        old = Ref(mem.name)
         idx = dom.index
         ran = [(cond(p, len(p.steps)), p) for p in table]
         halted = and_(eq(st, Const(R)), not_(alive))
@@ -192,7 +239,21 @@ class BtCpp:
         rest = case([(eq(old, Const(i)), Const(idx(B.not_ticked(n, v)))) for i, v in enumerate(dom)
                      if idx(B.not_ticked(n, v)) != i], old)
         nxt = case(arms + [(frozen, old)], rest) if frozen != FALSE else case(arms, rest)
-        mem.next = Ref(self.define(f"bt_{n.id}_next", nxt, mem.type, Provenance("memory", node=n.id, detail="btcpp_next")))
+        if guard != TRUE:
+            nxt = case([(not_(guard), old)], nxt)
+        after = Ref(self.define(f"bt_{n.id}_next", nxt, mem.type,
+                                Provenance("memory", node=n.id, detail="btcpp_next", run=self._bt_run)))
+        mem.next = after  # the last run's value is the next state
+        self._bt_mem_cur[n.id] = after
+
+
+def _occurrences(steps) -> tuple:
+    """Per step of a path: k, the how-many-th time its child is ticked in the path."""
+    seen, out = {}, []
+    for i, _ in steps:
+        seen[i] = seen.get(i, 0) + 1
+        out.append(seen[i])
+    return tuple(out)
 
 
 def _written(node) -> set:

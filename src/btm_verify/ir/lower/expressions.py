@@ -17,7 +17,7 @@ from ...semantics import TO_IR, ExprVisitor
 from ..provenance import Provenance
 from . import sets
 from ..ts import (
-    FALSE, Case, Const, EnumT, IntT, Ite, Op, Ref, and_, binop, eq, infer, ite, not_, size,
+    FALSE, Case, Const, EnumT, IntT, Ite, Op, Ref, and_, binop, eq, infer, ite, not_, or_, size,
 )
 
 
@@ -96,13 +96,13 @@ class Expressions(ExprVisitor):
             raise InternalError("node status outside a spec")
         if e.node not in self.ts.nodes:
             raise BtmError(f"unknown node {e.node!r} in a spec", e.loc)
-        st, act = self.ts.nodes[e.node]
-        a = self._sref(act)
-        if e.status == "active":
-            return a
+        runs = self.__dict__.get("node_runs", {}).get(e.node) or [self.ts.nodes[e.node]]
+        if e.status == "active":  # some run of the node in this tick (BT.CPP re-runs: ir/lower/btcpp.py)
+            return or_(*[self._sref(act) for _, act in runs])
         if e.status not in self.ts.symbol_names:  # skipped(n) in a model without BT.CPP kinds
             return FALSE
-        return and_(a, eq(self._sref(st), Const(self.ts.symbol_names[e.status])))
+        v = Const(self.ts.symbol_names[e.status])
+        return or_(*[and_(self._sref(act), eq(self._sref(st), v)) for st, act in runs])
 
     def generic_visit(self, e, *args, **kw):
         raise InternalError(f"cannot lower {type(e).__name__}")

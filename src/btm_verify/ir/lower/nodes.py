@@ -31,9 +31,17 @@ class Nodes:
     stop(INVALID)); so memory is kept only when the node is ticked, returns
     running and `alive` holds — OneShot's latch excepted, which survives a stop."""
 
+    _bt_run = ""  # the run being lowered ("" the first; BT.CPP re-runs in one tick: ir/lower/btcpp.py)
+
     def node(self, n, act, env, alive=TRUE) -> dict:
         """Lower node n ticked when `act` holds; returns the variable stages after it."""
-        act_name = self.define(f"act_{n.id}", act, BOOL, Provenance("active", node=n.id), comment=f"{n.kind} {n.name} is ticked")
+        run = self._bt_run
+        if run and not isinstance(n, M.BtNode) and analysis.has_memory(n, self.poss):
+            raise BtmError(f"{n.kind} '{n.name}' has memory and is below a BT.CPP node that ticks it again in "
+                           "the same tick", n.loc, "use the BT.CPP kinds there (the lowering re-runs only "
+                           "their memory)")
+        act_name = self.define(f"act_{n.id}", act, BOOL, Provenance("active", node=n.id, run=run),
+                               comment=f"{n.kind} {n.name} is ticked" + (f" (run {run})" if run else ""))
         A = act if isinstance(act, Const) else Ref(act_name)
         st_name = self.namer.fresh(f"st_{n.id}")
         poss = self.poss[n.id]
@@ -51,8 +59,9 @@ class Nodes:
         self.ts.defines.append(d)
         self.def_by_name[st_name] = d
         self.types[st_name] = st_t
-        self.prov[st_name] = Provenance("status", node=n.id)
+        self.prov[st_name] = Provenance("status", node=n.id, run=run)
         self.ts.nodes[n.id] = (st_name, act_name)
+        self.__dict__.setdefault("node_runs", {}).setdefault(n.id, []).append((st_name, act_name))
         # memory next-values need st_name: done after the define exists
         pending, self._after_status = self._after_status, []
         for fn in pending:

@@ -19,6 +19,7 @@ relation is the same), so verdicts and traces are unchanged.
 from __future__ import annotations
 
 from ...dsl import model as M
+from ...interp import btcpp as B
 from ..ts import TransitionSystem
 
 
@@ -26,22 +27,51 @@ def has_btcpp(root) -> bool:
     return any(isinstance(x, M.BtNode) for x in M.walk(root))
 
 
-def subtree_blocks(ts: TransitionSystem, root, owner: dict) -> list[tuple[str, list[str]]]:
-    """[(block comment, [var names])], one block per node in pre-order.
-    `owner` maps variables without a node provenance (status aliases) to their
-    node id. Variables of no node are in no block (the .smv declares them
-    first, in the three groups)."""
+def subtree_blocks(ts: TransitionSystem, model, owner: dict) -> list[tuple[str, list[str]]]:
+    """[(block comment, [var names])], one block per node in pre-order: all
+    its runs in one tick (a child that a Repeat, Retry or RecoveryNode ticks
+    again in the same tick is lowered once per run), each run's variables
+    together; then the model variables that only this node writes (an
+    action's blackboard writes next to its choices). `owner` maps variables
+    without a node provenance (status aliases) to their (node id, run).
+    Other variables are in no block (the .smv declares them first, in the
+    three groups)."""
+    root = model.root
     nodes = list(M.walk(root))
     rank = {n.id for n in nodes}
-    per_node: dict = {}
+    per: dict = {}
     for group in (ts.state_vars, ts.choices, ts.aux_vars):
         for v in group:
             p = ts.provenance.get(v.name)
-            node = owner.get(v.name) or (p.node if p is not None else None)
-            if node in rank:
-                per_node.setdefault(node, []).append(v.name)
-    return [(f"{_kind(n)} {n.name}: memory, choices, pinned statuses (by subtree: the BDD variable order)",
-             per_node[n.id]) for n in nodes if n.id in per_node]
+            key = owner.get(v.name) or ((p.node, p.run) if p is not None else None)
+            if key is not None and key[0] in rank:
+                per.setdefault(key[0], {}).setdefault(key[1], []).append(v.name)
+    writers: dict = {}
+    for x in nodes:
+        if isinstance(x, M.Action):
+            for st in M.statements(x.body):
+                if getattr(st, "var", None):
+                    writers.setdefault(st.var, set()).add(x.id)
+    for st in M.statements(model.environment):
+        if getattr(st, "var", None):
+            writers.setdefault(st.var, set()).add(None)
+    state = {v.name for v in ts.state_vars}
+    own: dict = {}
+    for var, ws in writers.items():
+        info = ts.variables.get(var)
+        if len(ws) == 1 and None not in ws and info is not None and info.kind == "state" and info.symbol in state:
+            own.setdefault(next(iter(ws)), []).append(info.symbol)
+    out = []
+    for n in nodes:
+        names = [x for run in sorted(per.get(n.id, {}), key=_run_order) for x in per[n.id][run]] + own.get(n.id, [])
+        if names:
+            out.append((f"{_kind(n)} {n.name}: memory, choices, pinned statuses (by subtree: the BDD variable order)",
+                        names))
+    return out
+
+
+def _run_order(run: str):
+    return (run.count("@"), run)
 
 
 def _kind(n) -> str:

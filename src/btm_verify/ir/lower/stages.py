@@ -18,7 +18,7 @@ class Stages:
 
     def node(self, n, act, env, alive=TRUE) -> dict:
         env = super().node(n, act, env, alive)
-        self.__dict__.setdefault("stage_envs", {})[n.id] = env
+        self.__dict__.setdefault("stage_envs", {}).setdefault(n.id, env)  # a BT.CPP re-run: after the first
         return env
 
     def specs(self, env_final):

@@ -7,7 +7,7 @@ and the enclosing `if` conditions hold); later reads see the latest stage.
 from __future__ import annotations
 
 from ...dsl import model as M
-from ...errors import InternalError
+from ...errors import BtmError, InternalError
 from ..provenance import Provenance
 from ..ts import BOOL, TRUE, Case, ChoiceVar, Const, EnumT, IntT, Ref, and_, domain, eq, int_type_of, ite, not_, or_
 from .symbols import with_map
@@ -22,7 +22,8 @@ class Statements:
         prev = env[var]
         typ = self.conv_type(self.model.variables[var].type)
         name = self.define(f"{var}_s{k}", ite(rc, value, prev), typ,
-                           Provenance("stage", var=var, node=node.id if node else None, stmt=stmt.id, stage=k))
+                           Provenance("stage", var=var, node=node.id if node else None, stmt=stmt.id, stage=k,
+                                      run=self._bt_run if node else ""))
         self.ts.variables[var].stages.append((stmt.id, node.id if node else None, name))
         env = dict(env)
         env[var] = Ref(name)
@@ -32,7 +33,8 @@ class Statements:
         """`ran_<stmt>`: statement s runs in this tick (traces show only the choices
         and monitor steps of statements that ran)."""
         self.define(f"ran_{s.id}", rc, BOOL, Provenance("aux", monitor=monitor, stmt=s.id,
-                                                        node=node.id if node else None, detail="ran"),
+                                                        node=node.id if node else None, detail="ran",
+                                                        run=self._bt_run if node else ""),
                     comment=f"{s.id} runs in this tick")
 
     def stmts(self, body, rc, pc, env, node, returns) -> dict:
@@ -60,6 +62,10 @@ class Statements:
             elif isinstance(s, M.Return):
                 returns.append((pc, self.expr(s.status, env)))
             elif isinstance(s, M.MonitorStmt):
+                if self._bt_run and node is not None:
+                    raise BtmError(f"monitor statement {s.id} in {node.name}, which a BT.CPP node ticks again in "
+                                   "the same tick", getattr(s, "loc", None) or node.loc,
+                                   "the lowering re-runs leaves without monitor statements only")
                 env = self.monitor_stmt(s, rc, env, node)
             else:
                 raise InternalError(f"unknown statement {s!r}")
@@ -87,8 +93,9 @@ class Statements:
         name = self.namer.fresh(f"ch_{s.choice}")
         self.ts.choices.append(ChoiceVar(name, typ, f"choice of {s.id}"))
         self.types[name] = typ
+        run = self._bt_run if node else ""
         self.prov[name] = with_map(Provenance("choice", var=s.var, stmt=s.id, node=node.id if node else None,
-                                              detail=s.choice), self.dmap(typ))
+                                              detail=s.choice + run, run=run), self.dmap(typ))
         value = Ref(name)
         self.ran(s, node, rc)
         if self.opts.pin_unused_choices and rc != TRUE:
