@@ -17,6 +17,15 @@ statuses of the children p ticked. Then:
 RoundRobin and RecoveryNode may tick their children in another order than
 the children's; there the lowering refuses children that read what a
 sibling writes (the stages would be out of order).
+
+A child that n ticks again in the same tick (Repeat/Retry/RecoveryNode:
+a path whose steps name the child twice) is lowered once per run k, in
+tick order ((k, child) sorted): run k >= 2 is a copy of the child's subtree
+named `@<n>.<k>` (`_bt_rerun`), active when some path prefix before its
+k-th step holds; cond(p) reads each step's run. A BT.CPP node's memory is
+one VAR; each run's next value reads the value the last run left
+(`_bt_mem_cur`) and keeps it when its run does not happen (`_bt_guard`);
+the last run's value is the VAR's next.
 """
 from __future__ import annotations
 
