@@ -76,6 +76,18 @@ def cases():
     out.append(("retry_loops_in_the_tick_after_a_running_child", case(10, r, sa),
                 {(1, "c10_a"): (F, F), (1, "c10_retry"): R, (2, "c10_a"): F, (2, "c10_retry"): F},
                 BT + "src/decorators/retry_node.cpp:66,73 (the loop goes on after a running child)", True))
+    a, sa = leaf("c11_a", S, R)
+    b, sb = leaf("c11_b", R, F)
+    r = bt("c11_retry", "RetryUntilSuccessful", [bt("c11_seq", "Sequence", [a, b])], num_attempts=3)
+    out.append(("retry_second_run_returns_running", case(19, r, sa, sb),
+                {(0, "c11_b"): R, (1, "c11_b"): F, (1, "c11_a"): R, (1, "c11_seq"): (F, R), (1, "c11_retry"): R},
+                BT + "src/decorators/retry_node.cpp:86 (the loop's second run returns RUNNING)", True))
+    a, sa = leaf("c12_a", R, S)
+    inner = bt("c12_q", "Repeat", [a], num_cycles=2)
+    out.append(("nested_repeats_rerun_inside_a_rerun", case(20, bt("c12_p", "Repeat", [inner], num_cycles=3), sa),
+                {(1, "c12_a"): (S, S, S), (1, "c12_q"): (S, R), (1, "c12_p"): R, (2, "c12_q"): (S, R),
+                 (3, "c12_p"): S},
+                BT + "src/decorators/repeat_node.cpp:47 (each Repeat's loop, one inside the other)", True))
     a, sa = leaf("c2_a", S)
     b, sb = leaf("c2_b", F, F, S)
     swm = bt("c2_swm", "SequenceWithMemory", [a, b])
