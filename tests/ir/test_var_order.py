@@ -1,6 +1,7 @@
 """The VAR declaration order of trees with BT.CPP nodes (ir/lower/order.py):
-one block per node in pre-order, holding that node's memory, choice, leaf
-choices and pinned statuses; models without BT.CPP nodes keep the three
+one block per node in pre-order (a child ticked again in the same tick once
+more per run, after its first), holding that node's memory, choice, leaf
+choices, pinned statuses and the variables only it writes; models without BT.CPP nodes keep the three
 groups. Only the order changes: NuSMV's verdicts are the same either way."""
 from __future__ import annotations
 
@@ -34,11 +35,17 @@ def _declared(smv: str) -> list[str]:
 def test_blocks_follow_the_tree_in_pre_order():
     model, low = _lowered(NAV2, True)
     rank = {n.id: i for i, n in enumerate(m.walk(model.root))}
-    owners = []
+    owners, firsts = [], set()
     for _, names in low.ts.var_blocks:
-        nodes = {low.ts.provenance[n].node for n in names if n in low.ts.provenance and low.ts.provenance[n].node}
-        assert len(nodes) <= 1, names
-        owners += [rank[x] for x in nodes]
+        provs = [low.ts.provenance[n] for n in names if n in low.ts.provenance and low.ts.provenance[n].node]
+        keys = {(p.node, p.run) for p in provs}
+        assert len(keys) <= 1, names
+        for node, run in keys:
+            if run:  # a child ticked again in the same tick: after its first run
+                assert node in firsts, (node, run)
+            else:
+                owners.append(rank[node])
+                firsts.add(node)
     assert owners == sorted(owners) and len(owners) > 20
     decl = _declared(low.smv)
     # the root's memory comes first, and the recovery memory sits next to its own leaves' choices

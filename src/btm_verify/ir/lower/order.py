@@ -5,11 +5,16 @@ they come in three groups (state, then choices, then pinned sub-expressions),
 so a node's memory is far from its leaves' choices and from the statuses
 computed from both: every next-memory function and every status then spans
 the whole order. For a tree with BT.CPP nodes `subtree_blocks` gives one VAR
-block per node in pre-order (the tree as written): the node's memory, its
-choice (time/goal), its leaves' choices, and its pinned status/activity
-variables, so a subtree's variables are neighbours. Variables that belong to
-no node (blackboard, environment) keep the three groups, in front
-(smv/emit.py).
+block per node in pre-order (the tree as written, a re-ticked child once per
+run): the node's memory, its choice (time/goal), its leaves' choices, its
+pinned status/activity variables and the blackboard variables only it
+writes, so a subtree's variables are neighbours. Other variables (written by
+several nodes or the environment) keep the three groups, in front
+(smv/emit.py). Placing the written variables by their writer, and a
+re-ticked child's runs one after the other (not all runs of a node
+together), measured on NuSMV: a RecoveryNode test tree with three runs 76 s
+-> 0.1 s CPU; Nav2's routing tree 3.7 s (runs together) -> 1.4 s (before
+re-runs were modelled: 2.0 s).
 
 Measured (docs/btcpp-import.md): Nav2's navigate_to_pose_w_replanning_and_recovery
 on specs/nav2.spec, NuSMV BDD: no verdict in 600 s with the three groups;
@@ -28,26 +33,42 @@ def has_btcpp(root) -> bool:
 
 
 def subtree_blocks(ts: TransitionSystem, model, owner: dict) -> list[tuple[str, list[str]]]:
-    """[(block comment, [var names])], one block per node in pre-order: all
-    its runs in one tick (a child that a Repeat, Retry or RecoveryNode ticks
-    again in the same tick is lowered once per run), each run's variables
-    together; then the model variables that only this node writes (an
-    action's blackboard writes next to its choices). `owner` maps variables
-    without a node provenance (status aliases) to their (node id, run).
-    Other variables are in no block (the .smv declares them first, in the
-    three groups)."""
-    root = model.root
-    nodes = list(M.walk(root))
-    rank = {n.id for n in nodes}
+    """[(block comment, [var names])], one block per node and run in pre-order
+    of the tree as BT.CPP ticks it (a child that a Repeat, Retry or
+    RecoveryNode ticks again in the same tick is lowered once per run: its
+    runs come one after the other, in tick order), each node's first block
+    followed by the model variables that only it writes (an action's
+    blackboard writes next to its choices). `owner` maps variables without a
+    node provenance (status aliases) to their (node id, run). Other
+    variables are in no block (the .smv declares them first, in the three
+    groups)."""
     per: dict = {}
     for group in (ts.state_vars, ts.choices, ts.aux_vars):
         for v in group:
             p = ts.provenance.get(v.name)
             key = owner.get(v.name) or ((p.node, p.run) if p is not None else None)
-            if key is not None and key[0] in rank:
-                per.setdefault(key[0], {}).setdefault(key[1], []).append(v.name)
+            if key is not None and key[0] is not None:
+                per.setdefault(key, []).append(v.name)
+    own = _own_variables(ts, model)
+    out = []
+
+    def visit(n, run):
+        names = per.get((n.id, run), []) + (own.get(n.id, []) if run == "" else [])
+        if names:
+            out.append((f"{_kind(n)} {n.name}{' run ' + run if run else ''}: memory, choices, pinned statuses "
+                        "(by subtree: the BDD variable order)", names))
+        kids = M.children(n)
+        more = [B.max_runs(n, i) if isinstance(n, M.BtNode) else 1 for i in range(len(kids))]
+        for k, i in sorted((k, i) for i in range(len(kids)) for k in range(1, more[i] + 1)):
+            visit(kids[i], run + (B.run_name(n, k) if k > 1 else ""))
+    visit(model.root, "")
+    return out
+
+
+def _own_variables(ts: TransitionSystem, model) -> dict:
+    """action id -> the state VARs of the model variables only it writes."""
     writers: dict = {}
-    for x in nodes:
+    for x in M.walk(model.root):
         if isinstance(x, M.Action):
             for st in M.statements(x.body):
                 if getattr(st, "var", None):
@@ -61,17 +82,7 @@ def subtree_blocks(ts: TransitionSystem, model, owner: dict) -> list[tuple[str, 
         info = ts.variables.get(var)
         if len(ws) == 1 and None not in ws and info is not None and info.kind == "state" and info.symbol in state:
             own.setdefault(next(iter(ws)), []).append(info.symbol)
-    out = []
-    for n in nodes:
-        names = [x for run in sorted(per.get(n.id, {}), key=_run_order) for x in per[n.id][run]] + own.get(n.id, [])
-        if names:
-            out.append((f"{_kind(n)} {n.name}: memory, choices, pinned statuses (by subtree: the BDD variable order)",
-                        names))
-    return out
-
-
-def _run_order(run: str):
-    return (run.count("@"), run)
+    return own
 
 
 def _kind(n) -> str:
