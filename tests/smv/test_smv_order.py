@@ -27,12 +27,29 @@ def test_bit_names_follow_nusmv():
     assert bits("one", IntT(3, 3)) == []
 
 
-def test_drone_order_interleaves_compared_variables_and_puts_choices_last():
+def test_drone_order_interleaves_compared_variables_and_their_stage_vars():
+    """The goal choices are the stage VARs goal_x_s1 / goal_y_s1 (smv/fold.py), each bit right
+    after the same bit of goal_x / goal_y; no choice left (they were last)."""
     order = variable_order(api.lower(str(DRONE), gf_as_ctl=True).ts)
-    assert order[:8] == ["x.3", "goal_x.3", "x.2", "goal_x.2", "x.1", "goal_x.1", "x.0", "goal_x.0"]
-    assert order[8:16] == ["y.3", "goal_y.3", "y.2", "goal_y.2", "y.1", "goal_y.1", "y.0", "goal_y.0"]
-    assert order.index("mon_loop.q.2") > order.index("move_s1.2") > 15
-    assert order[-8:] == [f"ch_new_goal_goal_{v}_{i}.{b}" for v, i in (("x", 1), ("y", 2)) for b in (3, 2, 1, 0)]
+    assert order[:12] == [f"{v}.{b}" for b in (3, 2, 1, 0) for v in ("x", "goal_x", "goal_x_s1")]
+    assert order[12:24] == [f"{v}.{b}" for b in (3, 2, 1, 0) for v in ("y", "goal_y", "goal_y_s1")]
+    assert order.index("mon_loop.q.2") > order.index("move_s1.2") > 23
+    assert not [b for b in order if b.startswith("ch_")]
+
+
+def test_drone_goal_choices_become_their_stage_vars():
+    """`ch : 0..9; goal_x_s1 := (act ? ch : goal_x); INVAR act | ch = 0` is written as
+    `goal_x_s1 : 0..9; INVAR act | goal_x_s1 = goal_x` (the policy reads the stage: dense
+    15x15 AG AF liveness 35 -> 6 s CPU); without an order file nothing is folded this way."""
+    smv = api.lower(str(DRONE), gf_as_ctl=True).smv
+    assert "  goal_x_s1 : 0..9;" in smv and "  goal_y_s1 : 0..9;" in smv
+    assert "INVAR (act_new_goal | (goal_x_s1 = goal_x));" in smv
+    assert "ch_new_goal" not in smv and "goal_x_s1 :=" not in smv
+    from btm_verify.smv.fold import fold_choices
+    ts = api.lower(str(DRONE), gf_as_ctl=True).ts
+    assert sorted(s.stage for s in fold_choices(ts).stages) == ["goal_x_s1", "goal_y_s1"]
+    ts.var_blocks = [("fixed order", [v.name for v in ts.state_vars])]  # an explicit order: no stage fold
+    assert fold_choices(ts).stages == []
 
 
 def test_no_order_without_comparisons():

@@ -20,7 +20,8 @@ from ..ir.names import KEYWORDS
 from .fold import choice_set, fold_choices
 from .order import variable_order
 from ..ir.ts import (
-    BoolT, Case, Const, EnumT, Expr, IntT, Ite, Member, Op, Ref, Temporal, TransitionSystem, infer,
+    BoolT, Case, ChoiceVar, Const, EnumT, Expr, IntT, Ite, Member, Op, Ref, Temporal, TransitionSystem, eq,
+    infer, or_,
 )
 
 _BINOPS = {
@@ -179,6 +180,7 @@ def render(ts: TransitionSystem) -> str:
             assigns.append(f"next({v.name}) := {pr(v.next, top=True)};")
     invars = [f"{a.name} = {pr(a.expr)}" for a in ts.aux_vars]
     invars += [pr(e) for i, e in enumerate(ts.invars) if i not in folded.invars]
+    invars += [pr(or_(s.cond, eq(Ref(s.stage), s.prev))) for s in folded.stages if s.cond is not None]
     inits = [pr(e) for e in ts.inits]
     kw = {"invariant": "INVARSPEC", "ltl": "LTLSPEC", "ctl": "SPEC"}
     specs = [{"keyword": kw[p.kind], "name": p.name, "expr": pr(p.expr, top=True), "comment": p.comment}
@@ -187,7 +189,7 @@ def render(ts: TransitionSystem) -> str:
         title=f"model {ts.name}",
         modules=modules,
         constants=ts.constants,
-        var_blocks=_var_blocks(ts, folded.removed),
+        var_blocks=_var_blocks(ts, folded.removed, folded.stages),
         instances=[
             {"name": i.name, "call": i.module + (f"({', '.join(pr(a) for a in i.args)})" if i.args else ""),
              "comment": i.comment}
@@ -206,13 +208,16 @@ _GROUPS = ("state: what persists from one tick to the next", "choices used by th
            "shared sub-expressions, pinned by INVAR below")
 
 
-def _var_blocks(ts: TransitionSystem, removed) -> list[dict]:
+def _var_blocks(ts: TransitionSystem, removed, stages=()) -> list[dict]:
     """The VAR blocks in declaration order (NuSMV's BDD order): the state
     variables, choices and pinned sub-expressions of no block in
     `ts.var_blocks`, as three groups, then ts.var_blocks (ir/lower/order.py).
     When NuSMV gets no order file either (smv/order.py: no comparisons between
     state variables) each choice comes right after the variable it writes."""
+    ctypes = {c.name: c for c in ts.choices}
     choices = [c for c in ts.choices if c.name not in removed]
+    choices += [ChoiceVar(s.stage, ctypes[s.choice].type, f"stage = {ctypes[s.choice].comment or s.choice} "
+                          "(smv/fold.py)") for s in stages]
     groups = (ts.state_vars, choices, ts.aux_vars)
     decl = {v.name: {"name": v.name, "type": type_str(v.type), "comment": v.comment} for g in groups for v in g}
     placed = {n for _, names in ts.var_blocks for n in names}

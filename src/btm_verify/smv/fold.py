@@ -18,6 +18,21 @@ why its .smv was faster on CTL specs such as `AG AX p`: docs/migrating-from-beha
 counterexample's values of a folded choice and of its stages are read back
 from the next state (traces/build.py). The AIGER path is unchanged (there a
 choice is an input, never state).
+
+*Stage folds* (`Folded.stages`): a choice whose only write is a stage that is
+also read elsewhere in the tick (the drone's ``goal_x_s1``, read by the policy)
+cannot become a set in next(). When the choice has the stage's type, the stage
+itself becomes the VAR and the choice disappears:
+
+    ch : 0..19;  v_s1 := (rc ? ch : v);  INVAR (rc | ch = 0)
+    -->  v_s1 : 0..19;  INVAR (rc | v_s1 = v)
+
+(states x choice values and states x stage values are in one-to-one
+correspondence, so every verdict is the same; the choice's value in a tick is
+the stage's, traces/build.py). Only done when smv/order.py gives an order,
+which interleaves the stage's bits with its variable's: then the policy reads
+one variable per bit position instead of an if-then-else over a choice placed
+last (dense 15x15 `AG AF` liveness 35 -> 6 s CPU, docs/engines-abc.md).
 """
 from __future__ import annotations
 
@@ -37,10 +52,19 @@ class Fold:
 
 
 @dataclass
+class StageFold:
+    choice: str       # the choice VAR that disappears
+    stage: str        # the stage define that becomes a VAR of the same type
+    cond: object      # Expr: the statement runs (None: always)
+    prev: object      # Expr: the stage's value otherwise (None: always)
+
+
+@dataclass
 class Folded:
     folds: list = field(default_factory=list)
-    removed: set = field(default_factory=set)    # every symbol no longer in the .smv
-    invars: set = field(default_factory=set)     # indexes of ts.invars that disappear (the pins)
+    removed: set = field(default_factory=set)    # every symbol no longer in the .smv (a stage fold's
+    invars: set = field(default_factory=set)     # stage is a VAR instead); indexes of ts.invars that
+    stages: list = field(default_factory=list)   # disappear (the pins); StageFold
 
     def by_var(self) -> dict:
         return {f.var: f for f in self.folds}
@@ -86,7 +110,27 @@ def _is_pin(e, choice: str) -> bool:
 
 
 def fold_choices(ts) -> Folded:
-    out = Folded()
+    """The folds of `ts`: sets in next(), and stage folds when smv/order.py gives an order."""
+    out, stages = _scan(ts)
+    if stages and not ts.var_blocks:
+        from .order import variable_order
+
+        if variable_order(ts) is not None:  # it interleaves each stage with its variable
+            for s, pins in stages:
+                out.stages.append(s)
+                out.removed |= {s.choice, s.stage}
+                out.invars |= set(pins)
+    return out
+
+
+def stage_folds(ts) -> list:
+    """The stage folds `fold_choices` makes when an order is given (smv/order.py places them)."""
+    return [s for s, _ in _scan(ts)[1]]
+
+
+def _scan(ts):
+    """The folds into next(), and the stage fold candidates with the indexes of their pins."""
+    out, stages = Folded(), []
     users = _users(ts)
     defines = {d.name: d for d in ts.defines}
     nexts = {v.name: v for v in ts.state_vars}
@@ -120,12 +164,14 @@ def fold_choices(ts) -> Folded:
                 continue
             chain = None
             break
-        if chain is None:
+        if chain is None:  # the stage is read elsewhere too
+            if c.type == d.type:
+                stages.append((StageFold(c.name, d.name, cond, prev), [w[1] for w in pins]))
             continue
         out.folds.append(Fold(c.name, var, cond, prev, chain))
         out.removed |= {c.name, *chain}
         out.invars |= {w[1] for w in pins}
-    return out
+    return out, stages
 
 
 def choice_set(t, type_str) -> str:

@@ -8,7 +8,9 @@ NuSMV names the bits of a variable with n values ``v.(k-1)`` … ``v.0``, k = ce
    first, the classic order for a comparator; groups in declaration order;
 2. the pinned shared sub-expressions (AuxVar: a VAR fixed by an INVAR);
 3. the state of monitor module instances (``mon_loop.q``);
-4. the choices (free in every state), last.
+4. the choices (free in every state), last; but a choice that smv/fold.py turns
+   into its stage VAR (``goal_x_s1``, the stage the choice writes into ``goal_x``)
+   has each bit right after the same bit of that variable, inside its group.
 
 Names the model does not declare (a folded choice) are ignored by NuSMV and
 variables not listed are placed after the others, so the order never changes a
@@ -18,7 +20,8 @@ models with an explicit declaration order (`ts.var_blocks`, BT.CPP trees).
 Measured on the drone (docs/engines-abc.md, Liveness): dense AG AF liveness and
 safety 2-3x cheaper in CPU than NuSMV's own order; choices placed right after
 the group they feed were 2-3x slower on dense liveness, interleaved with it
-slower still (sparse safety: 1.5x slower than NuSMV's own order).
+slower still (sparse safety: 1.5x slower than NuSMV's own order). The stage VARs
+interleaved with their variable: dense 15x15 liveness 35 -> 6 s CPU.
 """
 from __future__ import annotations
 
@@ -90,6 +93,15 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
 
     for a, b in pairs:
         parent[root(a)] = root(b)
+    from .fold import stage_folds
+
+    after: dict = {}  # state variable -> the stage VARs (smv/fold.py) whose bits follow each of its bits
+    ctypes = {c.name: c.type for c in ts.choices}
+    folded = set()
+    for s in stage_folds(ts):
+        if isinstance(s.prev, Ref) and s.prev.name in state:
+            after.setdefault(s.prev.name, []).append(bits(s.stage, ctypes[s.choice]))
+            folded.add(s.choice)
     order, done = [], set()
     for v in ts.state_vars:  # declaration order; a group where its first member is declared
         r = root(v.name)
@@ -97,7 +109,10 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
             continue
         done.add(r)
         members = [w for w in ts.state_vars if root(w.name) == r]
-        order += _interleave([bits(w.name, w.type) for w in members])
+        order += _with_stages(_interleave([bits(w.name, w.type) for w in members]),
+                              {w.name: after.pop(w.name) for w in members if w.name in after})
+    for stage_bits in after.values():  # a stage without a comparator group
+        order += [b for sb in stage_bits for b in sb]
     for a in ts.aux_vars:
         order += bits(a.name, a.type)
     mods = {m.name: m for m in ts.modules}
@@ -105,8 +120,32 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
         for mv in mods[inst.module].vars if inst.module in mods else ():
             order += bits(f"{inst.name}.{mv.name}", mv.type)
     for c in ts.choices:
-        order += bits(c.name, c.type)
+        if c.name not in folded:
+            order += bits(c.name, c.type)
     return order
+
+
+def _with_stages(order: list, stages: dict) -> list:
+    """`order` with, after each bit k of a variable, bit k of each of its stage VARs (least
+    significant bits aligned; a stage's extra high bits go before the variable's first bit)."""
+    if not stages:
+        return order
+    out = []
+    width = {v: sum(1 for b in order if b.rsplit(".", 1)[0] == v or b == v) for v in stages}
+    pending = {v: [list(sb) for sb in sbs] for v, sbs in stages.items()}
+    for b in order:
+        v = b.rsplit(".", 1)[0] if b not in stages else b
+        if v in pending:
+            for sb in pending[v]:
+                while len(sb) > width[v]:  # extra high bits
+                    out.append(sb.pop(0))
+        out.append(b)
+        if v in pending:
+            width[v] -= 1
+            for sb in pending[v]:
+                if sb:
+                    out.append(sb.pop(0))
+    return out
 
 
 def order_text(ts: TransitionSystem) -> str | None:

@@ -172,15 +172,27 @@ def _fill_folded(ts, folded, raw_states, states) -> None:
                     st.stages.setdefault(pd.var, []).append((pd.stage, pd.stmt, (pd.node, pd.run), value))
 
 
+def _fill_stage_choices(ts, folded, raw_states, states) -> None:
+    """A choice the .smv replaced by its stage VAR (smv/fold.py): its value is the stage's
+    in the same state (when its statement ran)."""
+    for s in folded.stages:
+        ps, pc = ts.provenance[s.stage], ts.provenance[s.choice]
+        for raw, st in zip(raw_states, states):
+            if s.stage in raw and st.ran.get((pc.stmt, pc.run), True):
+                st.choices[pc.detail] = pc.decode(raw[s.stage]) if ps is None else ps.decode(raw[s.stage])
+
+
 def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
     """The tick trace of a counterexample (`result`: an engine PropertyResult).
 
     The engine prints every symbol of the model in a trace's first state; a trace
     whose first state lacks one was cut or garbled: :class:`EngineError`."""
     folded = fold_choices(ts)  # absent from a NuSMV trace; an AIGER (ABC) trace has them all
-    if result.trace.states and any(f.choice in result.trace.states[0] for f in folded.folds):
+    if result.trace.states and any(f.choice in result.trace.states[0] for f in folded.folds + folded.stages):
         folded = Folded()
-    missing = [sym for sym in ts.provenance if sym not in result.trace.states[0] and sym not in folded.removed]
+    stages = {s.stage for s in folded.stages}  # a VAR in the .smv: in the trace
+    missing = [sym for sym in ts.provenance if sym not in result.trace.states[0]
+               and (sym not in folded.removed or sym in stages)]
     if missing:
         raise EngineError(f"{result.engine}'s counterexample for {result.name} is incomplete: its "
                           f"first state lacks {len(missing)} of the model's {len(ts.provenance)} "
@@ -193,6 +205,7 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
                           "was cut or garbled")
     states = [_State(raw, ts.provenance) for raw in result.trace.states]
     _fill_folded(ts, folded, result.trace.states, states)
+    _fill_stage_choices(ts, folded, result.trace.states, states)
     derived = _fill_derived(model, ts, result.trace.states, states)
     loop = result.trace.loop_start
     spec = model.specs[result.name]
