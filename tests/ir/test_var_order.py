@@ -55,13 +55,20 @@ def test_blocks_follow_the_tree_in_pre_order():
     assert sorted(decl) == sorted(_declared(_lowered(NAV2, False)[1].smv))  # the same VARs
 
 
-def test_the_old_order_is_three_groups():
+def test_the_old_order_is_state_with_choices_beside_then_pinned():
+    """Without subtree blocks and without an order file (no comparisons: smv/order.py gives none),
+    each choice is declared right after the variable it writes (smv/emit.py), then the pinned VARs."""
     _, low = _lowered(NAV2, False)
     assert low.ts.var_blocks == []
     heads = re.findall(r"^VAR -- (.*)$", low.smv, re.M)
-    assert heads == ["state: what persists from one tick to the next",
-                     "choices used by this tick (free in every state)",
+    assert heads == ["state: what persists from one tick to the next; each choice after the variable it writes",
                      "shared sub-expressions, pinned by INVAR below"]
+    decl = _declared(low.smv)
+    for c in low.ts.choices:
+        var = low.ts.provenance[c.name].var
+        if c.name in decl and var in decl:
+            between = decl[decl.index(var) + 1:decl.index(c.name)]
+            assert all(n.startswith("ch_") for n in between), (c.name, between)
 
 
 def test_models_without_btcpp_nodes_keep_the_groups():
