@@ -99,3 +99,26 @@ def test_random_models_with_an_order_agree_with_the_interpreter(encoding, nusmv,
         (work / "m.ord").write_text(order_text(lower(model, monitors)))
         assert nusmv.order_argv(work / "m.smv") == ["-i", str(work / "m.ord")]
         assert_nusmv_agrees_with_interpreter(model, monitors, nusmv, work, f"seed {seed} ({encoding}, ordered)")
+
+
+def test_nusmv_skips_reachability_for_ctl_ltl_runs_with_an_order(nusmv, tmp_path):
+    """A batch of CTL/LTL BDD checks on a model with an order file starts with `unset
+    forward_search` (-df: drone AG AF liveness 2-3x less CPU); invariants, BMC and models
+    without an order keep NuSMV's reachable states."""
+    from btm_verify.engines import Property
+    from btm_verify.engines.batch import plan_methods, write_script
+
+    smv = tmp_path / "d.smv"
+    smv.write_text(api.lower(str(DRONE), gf_as_ctl=True).smv)
+    script = tmp_path / "s.cmd"
+    live, inv = Property("liveness", "ctl"), Property("safety", "invariant")
+
+    def lines(props, method="bdd"):
+        return write_script(nusmv, plan_methods(nusmv, props, method, None), script, smv)
+
+    assert "unset forward_search" not in lines([live])  # no order file yet
+    (tmp_path / "d.ord").write_text(order_text(api.lower(str(DRONE), gf_as_ctl=True).ts))
+    got = lines([live])
+    assert got.index("unset forward_search") < got.index("go")
+    assert "unset forward_search" not in lines([live, inv])
+    assert "unset forward_search" not in lines([Property("liveness", "ltl")], "bmc")

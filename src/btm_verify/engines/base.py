@@ -153,6 +153,11 @@ class Engine:
             cmds.append("go_bmc")  # after `go` it only adds the boolean model
         return cmds
 
+    def fixpoint_commands(self, plan, smv: Path | None = None) -> list[str]:
+        """Commands before `go` for a batch `plan` ([(property, method, bound)]) on the model
+        `smv`; none by default (NuSMV: engines/nusmv.py)."""
+        return []
+
     def check_command(self, prop: Property, method: str, bound: int | None) -> str:
         """The shell command that checks one property by name."""
         name = self.quote_name(prop.name)

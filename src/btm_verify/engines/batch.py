@@ -56,8 +56,9 @@ def plan_methods(engine, props: Sequence[Property], method: str, bound: int | No
     return out
 
 
-def write_script(engine, plan, path: Path) -> list[str]:
+def write_script(engine, plan, path: Path, smv: Path | None = None) -> list[str]:
     lines = ["set on_failure_script_quits 1", f"echo {MARK} build"]
+    lines += engine.fixpoint_commands(plan, smv)
     lines += engine.build_commands({m for _, m, _ in plan})
     for i, (p, m, k) in enumerate(plan):
         lines += [f"echo {MARK} {i}", engine.check_command(p, m, k)]
@@ -102,7 +103,7 @@ def _run_once(engine, smv: Path, plan, timeout, results, on_progress, memory_lim
     """One engine process checking `plan`; results are appended to `results`."""
     with tempfile.TemporaryDirectory(prefix="btmv-") as tmp:
         script = Path(tmp) / "check.cmd"
-        write_script(engine, plan, script)
+        write_script(engine, plan, script, smv)
         argv = engine.batch_argv(script, Path(smv))
         stdbuf = shutil.which("stdbuf")
         if stdbuf:

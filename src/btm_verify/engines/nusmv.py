@@ -24,3 +24,18 @@ class NuSMV(Engine):
         if cached.is_file() and cached not in paths:
             paths.append(cached)
         return paths
+
+    def fixpoint_commands(self, plan, smv: Path | None = None) -> list[str]:
+        """Commands before `go` for a batch `plan` ([(property, method, bound)]): when every
+        property is a CTL/LTL one checked with BDDs and the model has an order file (smv/order.py,
+        `order_argv`), ``unset forward_search`` (NuSMV's ``-df``):
+        the fixpoints then range over all states the INVARs allow instead of first computing the
+        reachable states and intersecting every iterate with them. Exact either way (CTL
+        semantics from the initial states; reachability only prunes); with an order file it is
+        2-3x less CPU on the drone's AG AF liveness (docs/engines-abc.md, Liveness). Invariants
+        (forward reachability) and bmc/ic3 runs keep the default."""
+        if smv is None or not self.order_argv(smv):  # measured only with an order
+            return []
+        if plan and all(m == "bdd" and p.kind in ("ctl", "ltl") for p, m, _ in plan):
+            return ["unset forward_search"]
+        return []
