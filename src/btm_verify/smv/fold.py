@@ -21,8 +21,9 @@ choice is an input, never state).
 
 *Stage folds* (`Folded.stages`): a choice whose only write is a stage that is
 also read elsewhere in the tick (the drone's ``goal_x_s1``, read by the policy)
-cannot become a set in next(). When the choice has the stage's type, the stage
-itself becomes the VAR and the choice disappears:
+cannot become a set in next(). When the choice has the stage's type and the
+stage otherwise keeps a state variable v, the stage itself becomes the VAR and
+the choice disappears:
 
     ch : 0..19;  v_s1 := (rc ? ch : v);  INVAR (rc | ch = 0)
     -->  v_s1 : 0..19;  INVAR (rc | v_s1 = v)
@@ -164,8 +165,8 @@ def _scan(ts):
                 continue
             chain = None
             break
-        if chain is None:  # the stage is read elsewhere too
-            if c.type == d.type:
+        if chain is None:  # the stage is read elsewhere too; folded when it keeps a state variable
+            if c.type == d.type and isinstance(prev, Ref) and prev.name in nexts:  # (order.py interleaves them)
                 stages.append((StageFold(c.name, d.name, cond, prev), [w[1] for w in pins]))
             continue
         out.folds.append(Fold(c.name, var, cond, prev, chain))

@@ -111,8 +111,6 @@ def variable_order(ts: TransitionSystem) -> list[str] | None:
         members = [w for w in ts.state_vars if root(w.name) == r]
         order += _with_stages(_interleave([bits(w.name, w.type) for w in members]),
                               {w.name: after.pop(w.name) for w in members if w.name in after})
-    for stage_bits in after.values():  # a stage without a comparator group
-        order += [b for sb in stage_bits for b in sb]
     for a in ts.aux_vars:
         order += bits(a.name, a.type)
     mods = {m.name: m for m in ts.modules}
