@@ -122,3 +122,22 @@ def test_nusmv_skips_reachability_for_ctl_ltl_runs_with_an_order(nusmv, tmp_path
     assert got.index("unset forward_search") < got.index("go")
     assert "unset forward_search" not in lines([live, inv])
     assert "unset forward_search" not in lines([Property("liveness", "ltl")], "bmc")
+
+
+def test_a_lasso_reads_the_folded_goal_choice_from_its_stage(tmp_path):
+    """Dense 10x10 without the loop monitor: NuSMV's lasso has no ch_new_goal_* (stage folds);
+    tick 0's new_goal choices are the stage values, i.e. the goal of tick 1, and confirmed."""
+    import json
+    import sys
+
+    out = tmp_path / "r.json"
+    proc = subprocess.run([sys.executable, "-m", "btm_verify.cli", "check", str(DRONE), "--spec", "liveness",
+                           "--engine", "nusmv", "--without-monitor", "loop", "--json", str(out), "-q"],
+                          capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert proc.returncode == 1, proc.stderr
+    (res,) = [r for r in json.loads(out.read_text())["results"] if r["spec"] == "liveness"]
+    trace = res["trace"]
+    assert trace["confirmed"] is True and trace["loop_start"] is not None
+    tick0, tick1 = trace["ticks"][0], trace["ticks"][1]
+    assert tick0["choices"] == {"new_goal.goal_x#1": tick1["state"]["goal_x"],
+                                "new_goal.goal_y#2": tick1["state"]["goal_y"]}
