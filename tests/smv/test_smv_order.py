@@ -141,3 +141,13 @@ def test_a_lasso_reads_the_folded_goal_choice_from_its_stage(tmp_path):
     tick0, tick1 = trace["ticks"][0], trace["ticks"][1]
     assert tick0["choices"] == {"new_goal.goal_x#1": tick1["state"]["goal_x"],
                                 "new_goal.goal_y#2": tick1["state"]["goal_y"]}
+
+
+def test_stage_bits_follow_their_variable_least_significant_bits_aligned():
+    from btm_verify.smv.order import _with_stages
+
+    group = ["x.3", "g.3", "x.2", "g.2", "x.1", "g.1", "x.0", "g.0"]
+    assert _with_stages(group, {"g": [["s.3", "s.2", "s.1", "s.0"]]}) == [
+        "x.3", "g.3", "s.3", "x.2", "g.2", "s.2", "x.1", "g.1", "s.1", "x.0", "g.0", "s.0"]
+    assert _with_stages(group, {"g": [["s.1", "s.0"]]})[-5:] == ["g.1", "s.1", "x.0", "g.0", "s.0"]
+    assert _with_stages(["g.0"], {"g": [["s.1", "s.0"]]}) == ["s.1", "g.0", "s.0"]

@@ -141,7 +141,7 @@ def _with_stages(order: list, stages: dict) -> list:
         if v in pending:
             width[v] -= 1
             for sb in pending[v]:
-                if sb:
+                if len(sb) > width[v]:
                     out.append(sb.pop(0))
     return out
 
