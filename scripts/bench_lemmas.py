@@ -11,6 +11,12 @@ whose circuit is safety's: the same condition). Every ABC
 run has a CPU cap (RLIMIT_CPU: --cpu, --pdr-cpu for pdr on safety alone);
 CPU seconds are user + sys of the ABC process, with the load average. Prints a
 Markdown table and writes bench_results/lemmas_levers.csv.
+
+    python scripts/bench_lemmas.py --only 30 --levers --cpu 60
+
+`--levers`: instead, ABC's other engines and options on `safety` without the
+lemma (the circuit where they would have to pay): `LEVERS` below, each under the
+same CPU cap; writes bench_results/abc_levers.csv.
 """
 from __future__ import annotations
 
@@ -30,6 +36,10 @@ sys.path.insert(0, str(ROOT / "src"))
 
 KIND, PDR = "bmc3 -F 3; ind -F 3", "dc2; pdr"
 VERDICT = {"1": "proved", "0": "counterexample", "-1": "undecided"}
+#: ABC scripts measured by --levers: the baseline, synthesis first, signal correspondence,
+#: gate-level abstraction, dprove, and k-induction (what --method kind runs first)
+LEVERS = ["dc2; pdr", "&get; &syn2; &put; pdr", "&get; &deepsyn -T 20; &put; pdr", "scorr; dc2; pdr",
+          "&get; &gla -T 30; &gla_derive; &put; pdr", "dprove", KIND]
 
 
 def write_aigs(model: Path, folder: Path) -> dict:
@@ -68,12 +78,20 @@ def main(argv=None) -> int:
     ap.add_argument("--cpu", type=int, default=300, help="CPU cap per ABC run in seconds (default 300)")
     ap.add_argument("--pdr-cpu", type=int, default=200,
                     help="CPU cap for pdr on safety without the lemma (0: skip that run)")
-    ap.add_argument("--out", type=Path, default=ROOT / "bench_results", help="folder of lemmas_levers.csv")
+    ap.add_argument("--levers", action="store_true", help="ABC's other engines and options on safety (LEVERS)")
+    ap.add_argument("--out", type=Path, default=ROOT / "bench_results", help="folder of the CSV")
     args = ap.parse_args(argv)
     rows = []
     for n in args.only or [30, 40, 50]:
         with tempfile.TemporaryDirectory(prefix="btmv-levers-") as tmp:
             aigs = write_aigs(ROOT / "models" / f"drone_{n}x{n}_dense.bt", Path(tmp))
+            if args.levers:
+                for commands in LEVERS:
+                    r = run_abc(aigs["safety, no lemma"], commands, args.cpu)
+                    rows.append({"grid": f"dense {n}x{n}", "property": "safety, no lemma", "commands": commands, **r})
+                    print(f"| {rows[-1]['grid']} | safety, no lemma | `{commands}` | {r['verdict']} | "
+                          f"{r['cpu_s']} | {r['peak_mb']} | {r['load']:.1f} |", flush=True)
+                continue
             for what, aig in aigs.items():
                 # pdr on the lemma is pdr on safety: drone_free is the same condition, the same circuit
                 for commands in (KIND,) if what.startswith("drone_free") else (KIND, PDR):
@@ -85,11 +103,12 @@ def main(argv=None) -> int:
                     print(f"| {rows[-1]['grid']} | {what} | `{commands}` | {r['verdict']} | {r['cpu_s']} | "
                           f"{r['peak_mb']} | {r['load']:.1f} |", flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
-    with open(args.out / "lemmas_levers.csv", "w", newline="") as fh:
+    csv_path = args.out / ("abc_levers.csv" if args.levers else "lemmas_levers.csv")
+    with open(csv_path, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    print(f"wrote {args.out / 'lemmas_levers.csv'} ({time.strftime('%H:%M')})")
+    print(f"wrote {csv_path} ({time.strftime('%H:%M')})")
     return 0
 
 
