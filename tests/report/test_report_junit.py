@@ -13,6 +13,7 @@ from btm_verify.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 MEMORY = ROOT / "models" / "examples" / "memory.bt"
 DRONE = ROOT / "models" / "drone_10x10.bt"
+SLOW = ROOT / "tests" / "fixtures" / "timeouts" / "slow_spec.bt"
 
 
 def cases(path: Path) -> dict:
@@ -62,24 +63,24 @@ def test_the_drone_crash_carries_the_grid_picture(tmp_path):
 
 
 def test_an_engine_timeout_is_an_error_and_earlier_results_stay(tmp_path):
-    """liveness_ctl takes NuSMV ~8 s of checking on this model (safety 0.3 s, the build 0.1 s):
-    with --timeout 5 the engine is stopped there, with a wide margin on a loaded machine."""
+    """slow_mult's BDD (a 10-bit product) takes NuSMV far longer than the 3 s --timeout;
+    the specs before and after it are instant (tests/fixtures/timeouts/slow_spec.bt)."""
     out = tmp_path / "timeout.xml"
     page = tmp_path / "timeout.html"
-    rc = main(["check", str(DRONE), "--engine", "nusmv", "-q", "--spec", "safety", "--spec", "liveness_ctl",
-               "--without-monitor", "loop", "--timeout", "5", "--junit", str(out), "--html", str(page)])
+    rc = main(["check", str(SLOW), "--engine", "nusmv", "-q", "--spec", "fast_first", "--spec", "slow_mult",
+               "--spec", "fast_last", "--timeout", "3", "--junit", str(out), "--html", str(page)])
     assert rc == 2
     suite, by_name = cases(out)
-    assert list(by_name) == ["drone_free", "safety", "liveness_ctl"]  # the model's lemma first
-    assert by_name["drone_free"].is_passed and by_name["safety"].is_passed
-    (error,) = by_name["liveness_ctl"].result
+    assert list(by_name) == ["fast_first", "slow_mult", "fast_last"]
+    assert by_name["fast_first"].is_passed and by_name["fast_last"].is_passed
+    (error,) = by_name["slow_mult"].result
     assert isinstance(error, Error) and error.type == "timeout"  # per-spec timeouts: the run went on
-    assert "timeout" in error.message and "5 s" in error.message
+    assert "timeout" in error.message and "3 s" in error.message
     assert suite.errors == 1 and suite.failures == 0
     # the HTML page lists the spec the engine did not answer as a timeout
     data = json.loads(re.search(r'id="report-data">(.*?)</script>', page.read_text(), re.S).group(1))
-    assert [(r["spec"], r["verdict"]) for r in data["results"]] == [("drone_free", "holds"), ("safety", "holds"),
-                                                                   ("liveness_ctl", "timeout")]
+    assert [(r["spec"], r["verdict"]) for r in data["results"]] == [("fast_first", "holds"), ("slow_mult", "timeout"),
+                                                                   ("fast_last", "holds")]
     assert data["not_checked"] == []
 
 
