@@ -129,9 +129,11 @@ def start_campaign(plan: Path, address: str, report: Path) -> subprocess.Popen:
 
 
 def test_ctrl_c_cancels_and_leaves_no_engine_on_any_worker(nusmv, cluster, tmp_path):
-    plan = tmp_path / "long.toml"  # jobs of many seconds: still running when cancelled
-    plan.write_text(f'models = ["{MODELS}/drone_10x10_dense.bt", "{MODELS}/drone_15x15_dense.bt"]\n'
-                    'specs = ["liveness"]\nwithout_monitor = ["none", "each"]\n')
+    slow = (ROOT / "tests" / "fixtures" / "timeouts" / "slow_spec.bt").read_text()
+    for name in ("a", "b"):  # slow_mult: NuSMV needs minutes for its BDD, still running when cancelled
+        (tmp_path / f"{name}.bt").write_text(slow)
+    plan = tmp_path / "long.toml"
+    plan.write_text('models = ["a.bt", "b.bt"]\nspecs = ["slow_mult"]\n')
     client = start_campaign(plan, cluster["address"], tmp_path / "r.json")
     try:
         workers = cluster["workers"]
