@@ -276,12 +276,16 @@ def test_engine_that_crashes_at_start_is_reported_plainly(nusmv, tmp_path, capsy
 def test_stop_signal_wins_over_a_failing_cleanup():
     from btm_verify.engines import processes
 
-    with pytest.raises(processes.Interrupted) as info:
-        with processes.unwind_on_signals():
-            try:
-                os.kill(os.getpid(), signal.SIGHUP)
-            finally:  # e.g. a status line written to the terminal that SIGHUP closed
-                raise OSError(5, "Input/output error")
+    old = signal.signal(signal.SIGHUP, signal.SIG_DFL)  # as on a terminal (not under nohup)
+    try:
+        with pytest.raises(processes.Interrupted) as info:
+            with processes.unwind_on_signals():
+                try:
+                    os.kill(os.getpid(), signal.SIGHUP)
+                finally:  # e.g. a status line written to the terminal that SIGHUP closed
+                    raise OSError(5, "Input/output error")
+    finally:
+        signal.signal(signal.SIGHUP, old)
     assert info.value.signum == signal.SIGHUP
     assert processes.interrupted(info.value) == 128 + signal.SIGHUP
 
