@@ -34,12 +34,12 @@ from typing import Iterator, Mapping
 from ..dsl import model as m
 from ..errors import BtmError, InternalError
 from . import btcpp
-from .events import (Choice, MonitorStep, NodeEnter, NodeExit, Returned, Skipped,
-                     TickResult, Write)
+from .events import NodeEnter, NodeExit, Skipped, TickResult
 from ..semantics import Status
 from .expr import EvalError, compile_expr, in_domain
 from .parallel import parallel_status
 from .stages import stage_values, stages_read
+from .statements import Statements
 from .state import State
 
 SUCCESS, FAILURE, RUNNING = Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value
@@ -103,7 +103,7 @@ class _Tick:
         self.runs = {}  # (node id, run) -> status
 
 
-class Interpreter:
+class Interpreter(Statements):
     """Executes ticks of `model` with the given monitor objects.
 
     ``monitors``: monitor name -> `DfaMonitor` | `SubsetMonitor` for every
@@ -543,75 +543,3 @@ class Interpreter:
         if s == RUNNING:
             t.new_mem[node.id] = mem[node.id]
         return s
-
-    # ------------------------------------------------------------------ statements
-
-    def _write(self, t: _Tick, var: str, new, node, stmt):
-        typ = self.var_types.get(var)
-        if typ is None:
-            raise InternalError(f"interpreter: write to unknown variable {var!r}")
-        if not in_domain(typ, new):
-            raise EvalError(f"{stmt.id}: value {new!r} out of the domain {typ} of {var}",
-                            getattr(stmt, "loc", None))
-        old = t.values[var]
-        t.values[var] = new
-        t.stages[var].append(new)
-        t.events.append(Write(var, old, new, node, stmt.id))
-
-    def _body(self, body, node: str | None, t: _Tick):
-        for s in body:
-            if isinstance(s, m.Assign):
-                self._write(t, s.var, self._fn(s.expr)(t.values, None), node, s)
-            elif isinstance(s, m.Choose):
-                name = s.choice + t.run
-                v = t.choices[name]
-                if v not in s.values:
-                    raise BtmError(f"choice {name!r}: {v!r} is not one of {list(s.values)}")
-                t.used[name] = v
-                t.events.append(Choice(name, v, node, s.id))
-                self._write(t, s.var, v, node, s)
-            elif isinstance(s, m.ChooseExpr):
-                name = s.choice + t.run
-                k = t.choices[name]
-                if k not in range(len(s.options)):
-                    raise BtmError(f"choice {name!r}: {k!r} is not an option index 0..{len(s.options) - 1}")
-                t.used[name] = k
-                t.events.append(Choice(name, k, node, s.id))
-                self._write(t, s.var, self._fn(s.options[k])(t.values, None), node, s)
-            elif isinstance(s, m.If):
-                branch = s.then if self._fn(s.cond)(t.values, None) else s.other
-                self._body(branch, node, t)
-            elif isinstance(s, m.MonitorStmt):
-                self._monitor(s, node, t)
-            elif isinstance(s, m.Return):
-                if t.status is None:
-                    st = self._fn(s.status)(t.values, None)
-                    if st not in (SUCCESS, FAILURE, RUNNING):
-                        raise InternalError(f"interpreter: {s.id} returns {st!r}")
-                    t.status = st
-                    t.events.append(Returned(node, s.id, st))
-            else:
-                raise InternalError(f"interpreter: unknown statement {type(s).__name__}")
-
-    def _monitor(self, s: m.MonitorStmt, node, t: _Tick):
-        mon = self.monitor_objs[s.monitor]
-        valuation = {p: bool(fn(t.values, None)) for p, fn in self._atoms[s.monitor]}
-        before = t.mon[s.monitor]
-        after = mon.step(before, valuation)
-        verdict = mon.verdict(after)
-        if s.mode == "test":
-            kept = before
-        elif s.mode == "commit":
-            kept = after
-            if s.reset == "reset" and verdict in ("safe", "unsafe"):
-                kept = mon.initial
-            elif s.reset == "reset_on_failure" and verdict == "unsafe":
-                kept = mon.initial
-            elif s.reset not in ("reset", "reset_on_failure", "no_reset"):
-                raise InternalError(f"interpreter: unknown reset policy {s.reset!r}")
-        else:
-            raise InternalError(f"interpreter: unknown monitor mode {s.mode!r}")
-        t.mon[s.monitor] = kept
-        t.events.append(MonitorStep(s.monitor, s.mode, before, after, verdict, node, s.id,
-                                    kept, tuple(sorted(valuation.items()))))
-        self._write(t, s.var, verdict, node, s)
