@@ -72,6 +72,20 @@ def run_abc(aig: Path, commands: str, cpu: int) -> dict:
             "peak_mb": after.ru_maxrss // 1024, "load": os.getloadavg()[0]}
 
 
+def runs(args, aigs: dict) -> list[tuple[str, str, int]]:
+    """(property, ABC commands, CPU cap) to measure on one grid's .aig files."""
+    if args.levers:
+        return [("safety, no lemma", commands, args.cpu) for commands in LEVERS]
+    out = []
+    for what in aigs:
+        # pdr on the lemma is pdr on safety: drone_free is the same condition, the same circuit
+        for commands in (KIND,) if what.startswith("drone_free") else (KIND, PDR):
+            cap = args.pdr_cpu if (what.startswith("safety, no") and commands == PDR) else args.cpu
+            if cap:  # --pdr-cpu 0: skip pdr on safety alone (minutes on a loaded machine)
+                out.append((what, commands, cap))
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", type=int, action="append", metavar="N", help="dense N x N grids (default 30, 40, 50)")
@@ -85,23 +99,11 @@ def main(argv=None) -> int:
     for n in args.only or [30, 40, 50]:
         with tempfile.TemporaryDirectory(prefix="btmv-levers-") as tmp:
             aigs = write_aigs(ROOT / "models" / f"drone_{n}x{n}_dense.bt", Path(tmp))
-            if args.levers:
-                for commands in LEVERS:
-                    r = run_abc(aigs["safety, no lemma"], commands, args.cpu)
-                    rows.append({"grid": f"dense {n}x{n}", "property": "safety, no lemma", "commands": commands, **r})
-                    print(f"| {rows[-1]['grid']} | safety, no lemma | `{commands}` | {r['verdict']} | "
-                          f"{r['cpu_s']} | {r['peak_mb']} | {r['load']:.1f} |", flush=True)
-                continue
-            for what, aig in aigs.items():
-                # pdr on the lemma is pdr on safety: drone_free is the same condition, the same circuit
-                for commands in (KIND,) if what.startswith("drone_free") else (KIND, PDR):
-                    cap = args.pdr_cpu if (what.startswith("safety, no") and commands == PDR) else args.cpu
-                    if cap == 0:  # --pdr-cpu 0: skip pdr on safety alone (minutes on a loaded machine)
-                        continue
-                    r = run_abc(aig, commands, cap)
-                    rows.append({"grid": f"dense {n}x{n}", "property": what, "commands": commands, **r})
-                    print(f"| {rows[-1]['grid']} | {what} | `{commands}` | {r['verdict']} | {r['cpu_s']} | "
-                          f"{r['peak_mb']} | {r['load']:.1f} |", flush=True)
+            for what, commands, cap in runs(args, aigs):
+                r = run_abc(aigs[what], commands, cap)
+                rows.append({"grid": f"dense {n}x{n}", "property": what, "commands": commands, **r})
+                print(f"| {rows[-1]['grid']} | {what} | `{commands}` | {r['verdict']} | {r['cpu_s']} | "
+                      f"{r['peak_mb']} | {r['load']:.1f} |", flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     csv_path = args.out / ("abc_levers.csv" if args.levers else "lemmas_levers.csv")
     with open(csv_path, "w", newline="") as fh:
