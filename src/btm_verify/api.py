@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from .errors import BtmError, EngineError, Location
-from .lemmas import check_with_lemmas, plan as lemma_plan
+from .lemmas import check_with_lemmas, plan as lemma_plan, with_restated
 from .pipeline import Lowered, MonitorOptions, build_monitors, load_model, lower_model
 from .simulation import SimResult, run_simulation
 
@@ -136,23 +136,14 @@ def check(model, specs: Iterable[str] | None = None, without_monitors: Iterable[
         bound = 20
     out = CheckResult(lowered, engine, build_seconds=time.monotonic() - started)
     order = lemma_plan(lowered.model, chosen, condition=lambda s: smv_props[s.name].expr)
-    spec_of = {smv_props[s.name].name: s for s in order.order}
+    spec_of = {smv_props[n].name: lowered.model.specs[n] for n in order.asked}
     runner = _Runner(lowered, engine, smv_props, spec_of, out, dict(method=method, bound=bound, timeout=timeout,
                      interactive=interactive), on_progress, [smv_props[s.name].name for s in order.order])
     with tempfile.TemporaryDirectory(prefix="btm-verify-") as tmp:
         runner.tmp = Path(tmp)
         results = check_with_lemmas(order, runner.run, lambda: out.fault is not None,
                                     bdd=_bdd_invariants(engine, method))
-    by_spec = {spec_of[r.name].name: r for r in results}
-    for name, lemma in order.restates.items():  # answered by the lemma with the same condition
-        if lemma in by_spec:
-            spec_of[smv_props[name].name] = lowered.model.specs[name]
-            results.append(replace(by_spec[lemma], name=smv_props[name].name,
-                                   method=f"= lemma {lemma}", seconds=0.0))
-            order.assumed[name] = order.assumed.get(lemma, ())
-    asked = [smv_props[s.name].name for s in order.lemmas + [s for s in chosen if not s.lemma]]
-    results.sort(key=lambda r: asked.index(r.name))  # restated specs back in their place
-    for res in results:
+    for res in with_restated(order, results, lambda n: smv_props[n].name):
         spec = spec_of[res.name]
         try:
             out.reports.append(_report(lowered, spec, res, order.assumed.get(spec.name, ()),

@@ -15,7 +15,7 @@ the interpreter confirms without them.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 
@@ -26,6 +26,7 @@ class Plan:
     lemmas: list
     others: list
     restates: dict = field(default_factory=dict)  # spec name -> the lemma with its condition
+    asked: list = field(default_factory=list)    # every spec name, in the order of the reports
     assumed: dict = field(default_factory=dict)  # spec name -> the lemma names it assumed
     proved: list = field(default_factory=list)   # lemma names proved (so assumed after)
 
@@ -41,12 +42,28 @@ def plan(model, chosen, condition: Callable | None = None) -> Plan:
     its verdict (the drone models' `safety` and `drone_free`)."""
     lemmas = [s for s in model.specs.values() if getattr(s, "lemma", False)]
     p = Plan(lemmas, [s for s in chosen if not getattr(s, "lemma", False)])
+    p.asked = [s.name for s in p.order]
     if condition is not None:
         stated = {condition(lem): lem.name for lem in lemmas}
         p.restates = {s.name: stated[condition(s)] for s in p.others
                       if s.kind == "invariant" and condition(s) in stated}
         p.others = [s for s in p.others if s.name not in p.restates]
     return p
+
+
+def with_restated(p: Plan, results: list, smv_name: Callable[[str], str]) -> list:
+    """`results` (engine results named `smv_name(spec)`) plus, for each spec that restates
+    a lemma, the lemma's result under the spec's name (method ``= lemma NAME``, assuming
+    what the lemma assumed), in the order of `p.asked`."""
+    by_name = {r.name: r for r in results}
+    out = list(results)
+    for spec, lemma in p.restates.items():
+        if smv_name(lemma) in by_name:
+            out.append(replace(by_name[smv_name(lemma)], name=smv_name(spec), method=f"= lemma {lemma}",
+                               seconds=0.0))
+            p.assumed[spec] = p.assumed.get(lemma, ())
+    rank = {smv_name(n): i for i, n in enumerate(p.asked)}
+    return sorted(out, key=lambda r: rank[r.name])
 
 
 def check_with_lemmas(p: Plan, run: Callable[[list, tuple], list], failed: Callable[[], bool],

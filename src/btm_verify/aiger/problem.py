@@ -22,8 +22,8 @@ from .builder import value
 from .witness import parse_witness
 
 
-#: why a model cannot be bit-blasted (`AigerProblem.refusal`), or None
 def refusal(ts: TransitionSystem) -> str | None:
+    """Why the AIGER encoding cannot express `ts`, or None."""
     if ts.inits:
         return ("the AIGER encoding (ABC) has no initial constraints, which `x: T = y` "
                 "(an initial value reading a variable) needs; check this model with --engine nusmv")
@@ -35,8 +35,9 @@ class AigerProblem:
 
     def __init__(self, ts: TransitionSystem, smv_path=None):
         t0 = time.monotonic()
-        if refusal(ts):
-            raise EngineError(refusal(ts))
+        reason = refusal(ts)
+        if reason:
+            raise EngineError(reason)
         self.ts = ts
         self.smv_path = smv_path  # the same model as .smv (the portfolio's BDD side reads it)
         self.blaster = Blaster(ts)
