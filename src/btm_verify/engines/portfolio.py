@@ -31,6 +31,7 @@ from __future__ import annotations
 import os
 import queue
 import threading
+import time
 from dataclasses import replace
 from typing import ClassVar, Sequence
 
@@ -115,14 +116,14 @@ class Portfolio(Engine):
         """One core: ABC within its sequential budget, then (no verdict) the BDD engine
         for the rest of `timeout`."""
         budget = min(SEQUENTIAL_BUDGET["invariant" if prop.kind == "invariant" else "liveness"], timeout / 2)
+        started = time.monotonic()
         try:
             first = self.abc_within(problem, prop, budget, timeout, memory_limit)
             if first.verdict in ("holds", "violated"):
                 return replace(first, method=f"{first.method} (abc, in turn)")
         except EngineError:  # ABC's fault leaves the property to the BDD engine
-            first = None
-        spent = first.seconds if first is not None else 0.0
-        res = self.bdd_side(problem, prop, max(1.0, timeout - spent), memory_limit)
+            pass
+        res = self.bdd_side(problem, prop, max(1.0, timeout - (time.monotonic() - started)), memory_limit)
         return replace(res, method=f"{res.method} ({res.engine}, in turn)")
 
     def race(self, problem, prop: Property, timeout: float, memory_limit: int | None) -> PropertyResult:
