@@ -63,9 +63,9 @@ class StageFold:
 @dataclass
 class Folded:
     folds: list = field(default_factory=list)
-    removed: set = field(default_factory=set)    # every symbol no longer in the .smv (a stage fold's
-    invars: set = field(default_factory=set)     # stage is a VAR instead); indexes of ts.invars that
-    stages: list = field(default_factory=list)   # disappear (the pins); StageFold
+    removed: set = field(default_factory=set)    # every symbol no longer in the .smv (a folded stage: a VAR now)
+    invars: set = field(default_factory=set)     # indexes of ts.invars that disappear (the pins)
+    stages: list = field(default_factory=list)   # StageFold
 
     def by_var(self) -> dict:
         return {f.var: f for f in self.folds}
