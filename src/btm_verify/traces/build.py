@@ -197,9 +197,11 @@ def tick_trace(model, ts, result, without_monitors=()) -> TickTrace:
         raise EngineError(f"{result.engine}'s counterexample for {result.name} is incomplete: its "
                           f"first state lacks {len(missing)} of the model's {len(ts.provenance)} "
                           f"symbols (e.g. {missing[0]}); the engine's output was cut or garbled")
+    checked_as = next((p.kind for p in ts.specs if p.spec == result.name), None)
     if (result.trace.loop_start is None and result.method.startswith("bdd")
-            and model.specs[result.name].kind == "ltl"):
-        # BDD checks of an LTL spec (also G F p as AG AF p) always give a lasso
+            and model.specs[result.name].kind == "ltl" and checked_as != "invariant"):
+        # BDD checks of an LTL spec (also G F p as AG AF p) always give a lasso; a safe
+        # one checked as an invariant of its monitors (ir/lower/safety.py) gives a finite path
         raise EngineError(f"{result.engine}'s counterexample for {result.name} has lost its loop "
                           "(a BDD check of an LTL spec always gives a lasso): the engine's output "
                           "was cut or garbled")

@@ -6,13 +6,17 @@ trace's initial state, with the trace's choices, every tick runs the same
 nodes to the same statuses, gives the same monitor verdicts and reaches the
 same next state; a lasso closes (the state after the last tick is the
 loop-start state, memory and monitor states included); and the spec is
-false on the replayed run (invariants on the last state, LTL on the lasso).
+false on the replayed run (invariants on the last state, LTL on the lasso;
+a finite path of a syntactically safe LTL spec is a bad prefix: the
+negated formula holds on it with strong finite semantics, ltl/finite.py).
 Any difference is a bug in btm-verify: `InternalError` with both states.
 """
 from __future__ import annotations
 
 from ..errors import InternalError
+from ..ltl.finite import holds_strongly
 from ..ltl.lasso import evaluate
+from ..ltl.safety import is_safety, nnf
 from .ticktrace import TickTrace
 
 
@@ -91,4 +95,14 @@ def _confirm_violation(model, interp, trace, states, results, last_state):
         n = len(states)
         if evaluate(spec.formula, n, trace.loop_start, lambda e, i: interp.holds(e, states[i], results[i])):
             raise InternalError(f"counterexample for LTL spec {spec.name}: the formula holds on the replayed lasso")
-    # CTL counterexamples and finite LTL prefixes: the path itself is confirmed above.
+    elif spec.kind == "ltl" and is_safety(spec.formula):
+        # a finite path: a bad prefix, shown by the negation (co-safe) holding strongly on it
+        positions = list(zip(states, results))
+        if trace.final_state != {}:  # the last position is the state after the last tick
+            positions.append((last_state, interp.tick(last_state, _choices(interp, trace.final_choices))))
+        if not holds_strongly(nnf(spec.formula, neg=True), len(positions),
+                              lambda e, i: interp.holds(e, *positions[i])):
+            raise InternalError(f"counterexample for LTL spec {spec.name}: the replayed {len(positions)} "
+                                "positions are not a bad prefix (the negated formula does not hold "
+                                "strongly on them)")
+    # CTL counterexamples and finite prefixes of other LTL specs: the path itself is confirmed above.

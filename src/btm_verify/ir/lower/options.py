@@ -14,3 +14,4 @@ class LowerOptions:
     permute_sets: bool = True  # try several coordinate orders for tuple sets
     subtree_order: bool = True  # trees with BT.CPP nodes: VARs declared by subtree (order.py; the BDD order)
     gf_as_ctl: bool = True  # LTL `G F p` (p without temporal operators) is checked as CTL `AG AF p`
+    safety_as_invariant: bool = True  # a syntactically safe LTL spec: invariant over its monitors (safety.py)

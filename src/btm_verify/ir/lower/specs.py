@@ -4,17 +4,21 @@ Specs read the state before a tick (state variables and constants), node
 statuses of the tick taken from that state, and never a stage. LTL ``G F p``
 with p free of temporal operators is checked as CTL ``AG AF p`` when
 `LowerOptions.gf_as_ctl` (equivalent here: every state has a successor).
+A syntactically safe LTL spec is an invariant over its monitors (safety.py)
+when `LowerOptions.safety_as_invariant`.
 """
 from __future__ import annotations
 
 from ...errors import BtmError, InternalError
 from ...dsl import model as M
 from ...ltl import formula as L
+from ...monitors.safety import safety_monitors
 from ..names import KEYWORDS, sanitize
 from ..ts import Const, Property, Ref, Temporal, binop, not_, or_
+from .safety import SafetySpecs
 
 
-class Specs:
+class Specs(SafetySpecs):
     """Mixin of the lowering (needs `Symbols`, `Expressions`)."""
 
     def specs(self, env_final):
@@ -40,6 +44,13 @@ class Specs:
                 self.ts.specs.append(Property(name, "ctl", Temporal("AG", (Temporal("AF", (p,)),)),
                                               comment=f"{spec.name} (LTL G F p checked as AG AF p)",
                                               spec=spec.name))
+                continue
+            elif spec.kind == "ltl" and self.opts.safety_as_invariant \
+                    and (mons := safety_monitors(spec.name, spec.formula)) is not None:
+                # a bad prefix kills a monitor: the spec holds iff no monitor ever dies
+                self.ts.specs.append(Property(name, "invariant", self.safety_invariant(name, mons, env),
+                                              comment=f"{spec.name} (LTL safety checked as an invariant "
+                                                      f"of its monitors)", spec=spec.name))
                 continue
             elif spec.kind in ("ltl", "ctl"):
                 e = self.formula(spec.formula, env)

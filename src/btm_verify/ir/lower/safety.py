@@ -1,0 +1,68 @@
+"""Lowering of a syntactically safe LTL spec to an invariant over its monitors.
+
+Each conjunct monitor (monitors/safety.py) becomes a state variable
+``<spec>_q<k>`` (the DFA state after the ticks before this one, initially
+the DFA's initial state) and a definition ``<spec>_succ<k>``: the state
+after reading this tick's letter (the spec's atoms on the pre-tick state
+and the tick's node statuses). ``next(q) = succ``. The invariant is
+"no ``succ`` is dead": at trace state i it covers ticks 0..i, so a
+counterexample is the finite path up to the tick that completes a bad prefix.
+The monitor symbols have no provenance: traces show the model, not them.
+"""
+from __future__ import annotations
+
+from ...monitors.safety import SafetyMonitor
+from ..names import sanitize
+from ..ts import BOOL, FALSE, Case, Const, IntT, Ref, and_, eq, not_, or_
+
+
+class SafetySpecs:
+    """Mixin of the lowering (needs `Symbols`, `Expressions`)."""
+
+    def safety_invariant(self, name: str, monitors: list[SafetyMonitor], env):
+        """The invariant expression of a safe spec lowered as its conjunct monitors."""
+        live = []
+        for k, m in enumerate(monitors):
+            if m.dead is None:
+                continue  # this conjunct has no bad prefix
+            dfa = m.dfa
+            if dfa.n_states == 1:  # unsatisfiable: dead from the start
+                live.append(FALSE)
+                continue
+            atoms = {}
+            for p, payload in m.payloads.items():
+                x = self.expr(payload, env, spec=True)
+                atoms[p] = x if isinstance(x, (Ref, Const)) else Ref(self.define(f"{sanitize(name)}_{p}_{k}", x, BOOL))
+            qt = IntT(0, dfa.n_states - 1)
+            sv = self.state_var(f"{sanitize(name)}_q{k}", qt, (dfa.initial,), None,
+                                comment=f"spec {name}: state of the monitor of conjunct {k} before the tick")
+            # a StateVar made by state_var gets provenance only when given one: none here
+            self.prov.pop(sv.name, None)
+            succ = self.define(f"{sanitize(name)}_succ{k}", _successor(dfa, Ref(sv.name), atoms), qt,
+                               comment=f"spec {name}: monitor {k} after reading this tick")
+            sv.next = Ref(succ)
+            live.append(not_(eq(Ref(succ), Const(m.dead))))
+        return and_(*live)
+
+
+def _successor(dfa, q: Ref, atoms: dict):
+    """The DFA's successor of state `q` on the letter given by the `atoms` expressions."""
+
+    def guard(g):
+        return or_(*[and_(*[atoms[a] if pol else not_(atoms[a]) for a, pol in sorted(cube)]) for cube in g])
+
+    arms = []
+    for src in range(dfa.n_states):
+        by_dst: dict = {}
+        for s, g, d in dfa.delta:
+            if s == src:
+                by_dst.setdefault(d, []).extend(g)
+        # one source's guards partition the letters: the last group needs no guard, a
+        # self-loop group goes last and needs no arm (the default is q)
+        items = sorted(by_dst.items(), key=lambda kv: (kv[0] == src, kv[0]))
+        for j, (d, g) in enumerate(items):
+            if j < len(items) - 1:
+                arms.append((and_(eq(q, Const(src)), guard(tuple(g))), Const(d)))
+            elif d != src:
+                arms.append((eq(q, Const(src)), Const(d)))
+    return Case(tuple(arms), q) if arms else q
