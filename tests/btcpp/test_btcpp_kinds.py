@@ -5,7 +5,9 @@ each taken from the reference sources (the line is cited) and checked on:
   the cited facts, and every node's status in every tick equal to the
   interpreter's;
 * the interpreter, for Nav2's kinds (not in the wheel): the cited facts,
-  derived by hand from shared/reference/nav2_behavior_tree;
+  derived by hand from shared/reference/nav2_behavior_tree; RecoveryNode's
+  also on real BT.CPP with the oracle's port of recovery_node.cpp
+  (test_btcpp_oracle.NavRecovery: real BT.CPP children);
 * NuSMV through the lowering, all cases in one model: every node's status
   in every tick equal to the interpreter's (= BT.CPP's where it ran).
 
@@ -146,21 +148,28 @@ def nav2_cases():
     rn = bt("n2_rn", "RecoveryNode", [main, rec], number_of_retries=1)
     out.append(("recovery_node_retries_main_after_recovery", case(12, rn, sm, sr),
                 {(0, "n2_rec"): R, (1, "n2_rec"): S, (1, "n2_main"): F, (1, "n2_rn"): F},
-                NAV + "control/recovery_node.cpp:65,100 (retry_count_ < number_of_retries_; ++)", False))
+                NAV + "control/recovery_node.cpp:65,100 (retry_count_ < number_of_retries_; ++)", True))
     main, sm = leaf("n3_main", F)
     rec, sr = leaf("n3_rec", S)
     rn = bt("n3_rn", "RecoveryNode", [main, rec], number_of_retries=1)
     out.append(("recovery_succeeding_retries_main_in_the_same_tick", case(13, rn, sm, sr),
                 {(0, "n3_main"): (F, F), (0, "n3_rec"): S, (0, "n3_rn"): F, (1, "n3_main"): (F, F)},
-                NAV + "control/recovery_node.cpp:42,100 (the while loop: main again in the same tick)", False))
+                NAV + "control/recovery_node.cpp:42,100 (the while loop: main again in the same tick)", True))
     main, sm = leaf("n8_main", F, F, F, S)
     rec, sr = leaf("n8_rec", S)
     rn = bt("n8_rn", "RecoveryNode", [main, rec], number_of_retries=3)
-    out.append(("recovery_with_more_retries_goes_on_at_the_next_tick", case(18, rn, sm, sr),
-                {(0, "n8_main"): F, (0, "n8_rec"): S, (0, "n8_rn"): R, (2, "n8_rn"): R, (3, "n8_main"): S,
-                 (3, "n8_rec"): None, (3, "n8_rn"): S},
-                "docs/btcpp-semantics.md (the model's one deviation: number_of_retries > 1 cuts the loop; "
-                "BT.CPP: recovery_node.cpp:42 loops)", False))
+    out.append(("recovery_with_more_retries_loops_in_the_same_tick", case(18, rn, sm, sr),
+                {(0, "n8_main"): (F, F, F, F), (0, "n8_rec"): (S, S, S), (0, "n8_rn"): F,
+                 (2, "n8_main"): (F, F, F, F), (3, "n8_main"): S, (3, "n8_rec"): None, (3, "n8_rn"): S},
+                NAV + "control/recovery_node.cpp:42,65,100 (the while loop: main N+1 times, the recovery N "
+                "times in one tick)", True))
+    main, sm = leaf("n9_main", R, F, F, S)
+    rec, sr = leaf("n9_rec", S, S, R, S)
+    rn = bt("n9_rn", "RecoveryNode", [main, rec], number_of_retries=2)
+    out.append(("recovery_loop_resumed_from_a_running_recovery", case(19, rn, sm, sr),
+                {(0, "n9_rn"): R, (1, "n9_main"): (F, F, F), (1, "n9_rec"): (S, S), (1, "n9_rn"): F,
+                 (2, "n9_main"): F, (2, "n9_rec"): R, (3, "n9_rec"): S, (3, "n9_main"): S, (3, "n9_rn"): S},
+                NAV + "control/recovery_node.cpp:42,100 (a running recovery: resumed first, then main)", True))
     main, sm = leaf("n7_main", F)
     once, so = leaf("n7_o", R, S)  # the recovery: R, S, then skipped (RunOnce), at t == 3 a leaf: S
     late, sl = leaf("n7_late", S)
@@ -169,9 +178,11 @@ def nav2_cases():
                    (("case_1", 3), ("case_2", TICKS)), m.Var("t", m.IntType(0, TICKS)))
     rn = bt("n7_rn", "RecoveryNode", [main, rec], number_of_retries=2)
     out.append(("recovery_skipped_keeps_retry_count", case(17, rn, sm, so, sl, sn),
-                {(1, "n7_rn"): R, (2, "n7_rec"): K, (2, "n7_rn"): F, (3, "n7_rec"): S, (3, "n7_rn"): R,
-                 (4, "n7_main"): F, (4, "n7_rn"): F, (4, "n7_rec"): None},
-                NAV + "control/recovery_node.cpp:75 (SKIPPED: index reset, no halt(): retry_count_ kept)", False))
+                # tick 1: the recovery succeeds (count 1), main fails, the recovery is skipped: failure,
+                # count kept; tick 3: one more success uses the retries up, so main runs twice, not 3 times
+                {(0, "n7_rn"): R, (1, "n7_rec"): (S, K), (1, "n7_rn"): F, (2, "n7_rec"): K, (2, "n7_rn"): F,
+                 (3, "n7_main"): (F, F), (3, "n7_rec"): S, (3, "n7_rn"): F, (4, "n7_rec"): K, (4, "n7_rn"): F},
+                NAV + "control/recovery_node.cpp:75 (SKIPPED: index reset, no halt(): retry_count_ kept)", True))
     kids, scripts = [], []
     for i, sc in enumerate([(F,), (S,), (S,)]):
         x, s = leaf(f"n4_{i}", *sc)

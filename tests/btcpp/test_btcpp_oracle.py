@@ -16,12 +16,23 @@ script, run on:
    test_pytrees_oracle.py): every node's statuses in every tick must be
    BT.CPP's.
 
+Nav2's RecoveryNode is not in the wheel (and the wheel registers no Python
+control nodes): `NavRecovery` is a line-by-line port of
+nav2_behavior_tree/plugins/control/recovery_node.cpp whose two children are
+real BT.CPP trees of their own (the node's main and recovery subtrees, each
+ticked with `execute_tick()` and halted with `halt_node()`, as
+ControlNode::haltChild does), placed in the tree as a Python decorator over
+AlwaysSuccess, so its parent ticks and halts it like any node. A halt by
+the parent is seen at the node's next tick (its status is IDLE although the
+port left it RUNNING) and done then: the subtrees are ticked through the
+port only, so nothing observes the delay.
+
 A node may be ticked more than once in one BT.CPP tick (Repeat/Retry over a
-child that completes after running; RecoveryNode, not in the wheel, has its
-own cases in test_btcpp_kinds.py): per tick and node the probe records the
-list of statuses in order; the interpreter must give the same list (its
-runs), NuSMV the same set (a status atom holds iff some run returned it).
-Every tree is compared over all its ticks.
+child that completes after running; RecoveryNode's loop, main up to N+1
+times): per tick and node the probe records the list of statuses in order;
+the interpreter must give the same list (its runs), NuSMV the same set (a
+status atom holds iff some run returned it). Every tree is compared over
+all its ticks.
 
 The probes are BT.CPP decorators, so a probed node's status is reset to IDLE
 right after it completes (DecoratorNode::executeTick). For a leaf that is
@@ -56,14 +67,14 @@ FROM_BT = {bt.NodeStatus.SUCCESS: S, bt.NodeStatus.FAILURE: F, bt.NodeStatus.RUN
            bt.NodeStatus.SKIPPED: K}
 TO_BT = {v: k for k, v in FROM_BT.items()}
 
-# kind -> weight; all registered by BT.CPP's factory (Nav2's are not in the wheel)
+# kind -> weight; all registered by BT.CPP's factory but Nav2's RecoveryNode (the port, NavRecovery)
 KINDS = {
     "Sequence": 4, "SequenceWithMemory": 3, "ReactiveSequence": 3, "Fallback": 4, "ReactiveFallback": 3,
     "Parallel": 3, "ParallelAll": 2, "IfThenElse": 2, "WhileDoElse": 2, "Switch2": 2,
     "Inverter": 1, "ForceSuccess": 1, "ForceFailure": 1, "KeepRunningUntilFailure": 1,
-    "Repeat": 2, "RetryUntilSuccessful": 2, "RunOnce": 2, "Timeout": 1,
+    "Repeat": 2, "RetryUntilSuccessful": 2, "RunOnce": 2, "Timeout": 1, "RecoveryNode": 2,
 }
-CONTROL_CHILDREN = {"IfThenElse": (2, 3), "WhileDoElse": (2, 3), "Switch2": (3, 3)}
+CONTROL_CHILDREN = {"IfThenElse": (2, 3), "WhileDoElse": (2, 3), "Switch2": (3, 3), "RecoveryNode": (2, 2)}
 
 
 class Gen(_OracleGen):
@@ -110,31 +121,99 @@ class Gen(_OracleGen):
         if kind == "Switch2":
             a, b = r.sample(range(self.ticks), 2)
             return (("case_1", a), ("case_2", b))
+        if kind == "RecoveryNode":
+            return (("number_of_retries", r.choice([1, 2, 3])),)
         return ()
 
 
 def make_case(seed: int) -> OracleCase:
-    g = Gen(random.Random(f"btcpp/{seed}"), TICKS, f"b{seed}_", {}, 16)
+    g = Gen(random.Random(f"btcpp/{seed}/rn"), TICKS, f"b{seed}_", {}, 16)
     root = g.node(0)
     return OracleCase(seed, TICKS, oracle_model(root, TICKS, f"btcpp{seed}"), g.scripts)
 
 
 # --------------------------------------------------------------------------- real BT.CPP
 
-def to_xml(n: m.Node) -> str:
+def to_xml(n: m.Node, subtrees: dict) -> str:
+    """n as BT.CPP XML; a RecoveryNode's children go to `subtrees` (tree ID -> XML)."""
     if isinstance(n, m.Action):  # the probe also resets a completed leaf (see the docstring)
         return f'<Probe name="{n.id}"><L_{n.id} name="{n.id}"/></Probe>'
+    if n.bt == "RecoveryNode":
+        for i, c in enumerate(n.children):
+            subtrees[f"{n.id}_{i}"] = to_xml(c, subtrees)
+        return f'<Probe name="{n.id}"><NavRecovery_{n.id} name="{n.id}"><AlwaysSuccess/></NavRecovery_{n.id}></Probe>'
     ports = "".join(f' {k}="{_xml_value(v)}"' for k, v in n.ports)
     if n.bt == "Switch2":
         ports += ' variable="{t}"'
     if n.bt == "Timeout":
         ports += ' msec="100000000"'  # never fires within the test: the choice `fired` is false
-    kids = "".join(to_xml(c) for c in n.children)
+    kids = "".join(to_xml(c, subtrees) for c in n.children)
     return f'<Probe name="{n.id}"><{n.bt} name="{n.id}"{ports}>{kids}</{n.bt}></Probe>'
 
 
 def _xml_value(v):
     return str(v).lower() if isinstance(v, bool) else str(v)
+
+
+class NavRecovery:
+    """Nav2's RecoveryNode (recovery_node.cpp, tick() and halt()) over two real
+    BT.CPP subtrees (their root nodes; halt_node() = ControlNode::haltChild)."""
+
+    def __init__(self, retries: int):
+        self.number_of_retries, self.children = retries, []
+        self.current_child_idx, self.retry_count, self.running = 0, 0, False
+
+    def halt_child(self, i):
+        self.children[i].halt_node()
+
+    def halt(self):  # RecoveryNode::halt: ControlNode::halt (resetChildren), then the members
+        for i in range(len(self.children)):
+            self.halt_child(i)
+        self.retry_count, self.current_child_idx = 0, 0
+
+    def callback(self, _child_status, node):
+        if self.running and node.status() != bt.NodeStatus.RUNNING:
+            self.halt()  # the parent halted this node after its last tick
+        status = self.tick()
+        self.running = status == bt.NodeStatus.RUNNING
+        return status
+
+    def tick(self):
+        NS = bt.NodeStatus
+        while self.current_child_idx < 2 and self.retry_count <= self.number_of_retries:
+            child_status = self.children[self.current_child_idx].execute_tick()
+            if self.current_child_idx == 0:
+                if child_status == NS.SKIPPED:
+                    self.halt()
+                    return NS.SKIPPED
+                if child_status == NS.SUCCESS:
+                    self.halt_child(1)
+                    self.halt()
+                    return NS.SUCCESS
+                if child_status == NS.RUNNING:
+                    return NS.RUNNING
+                if self.retry_count < self.number_of_retries:  # FAILURE
+                    self.halt_child(0)
+                    self.current_child_idx += 1
+                else:
+                    self.halt()
+                    return NS.FAILURE
+            else:
+                if child_status == NS.SKIPPED:
+                    self.current_child_idx = 0
+                    self.halt_child(1)
+                    return NS.FAILURE
+                if child_status == NS.RUNNING:
+                    return child_status
+                if child_status == NS.SUCCESS:
+                    self.halt_child(1)
+                    self.retry_count += 1
+                    self.current_child_idx = 0
+                else:
+                    self.halt()
+                    return NS.FAILURE
+        self.halt()
+        return NS.FAILURE
 
 
 class Run:
@@ -148,10 +227,22 @@ class Run:
         for leaf in case.scripts:
             step = self._leaf(leaf)
             f.register_simple_stateful_action(f"L_{leaf}", step, step)
-        xml = (f'<root BTCPP_format="4"><BehaviorTree ID="T{case.seed}">{to_xml(case.model.root)}'
-               f'</BehaviorTree></root>')
-        f.register_behavior_tree_from_text(xml)
+        recs = {n.id: NavRecovery(n.port("number_of_retries")) for n in case.model.nodes()
+                if isinstance(n, m.BtNode) and n.bt == "RecoveryNode"}
+        for nid, rec in recs.items():
+            f.register_simple_decorator(f"NavRecovery_{nid}", rec.callback)
+        subtrees: dict = {}
+        main = to_xml(case.model.root, subtrees)
+        xml = "".join(f'<BehaviorTree ID="T{case.seed}_{k}">{v}</BehaviorTree>' for k, v in subtrees.items())
+        f.register_behavior_tree_from_text(f'<root BTCPP_format="4"><BehaviorTree ID="T{case.seed}">{main}'
+                                           f'</BehaviorTree>{xml}</root>')
         self.tree = f.create_tree(f"T{case.seed}")
+        self.trees = [self.tree]
+        for nid, rec in recs.items():
+            for i in (0, 1):
+                sub = f.create_tree(f"T{case.seed}_{nid}_{i}")
+                self.trees.append(sub)
+                rec.children.append(sub.root_node())
         self.ids = [n.id for n in case.model.nodes()]
 
     def _record(self, nid, status):
@@ -171,7 +262,8 @@ class Run:
     def run(self) -> list[dict]:
         for k in range(self.case.ticks):
             self.k = k
-            self.tree.root_blackboard().set_string("t", str(k))
+            for tree in self.trees:
+                tree.root_blackboard().set_string("t", str(k))
             self.ticks.append({i: [] for i in self.ids})
             self.tree.tick_exactly_once()
         return self.ticks
@@ -219,6 +311,9 @@ def test_interpreter_equals_btcpp_on_random_trees():
     assert kinds == set(KINDS), set(KINDS) - kinds
     assert node_ticks > 8_000, node_ticks
     assert twice >= 5, f"only {twice} trees tick a node twice in one tick"
+    loops = sum(len(tick[n.children[0].id]) > 2 for case, want in EXPECTED for tick in want
+                for n in case.model.nodes() if isinstance(n, m.BtNode) and n.bt == "RecoveryNode")
+    assert loops >= 10, f"only {loops} ticks run a RecoveryNode's main more than twice"
 
 
 def test_statuses_of_every_kind_are_seen():

@@ -16,8 +16,8 @@ Conventions (the interpreter's, see interpreter.py):
   RetryUntilSuccessful after a child that was running and now completes
   (the loop goes on: a second run, which returns running by the wake-up
   rule if it completes at once with work left), and RecoveryNode after a
-  recovery that succeeds (main again, and so on while retries remain; for
-  number_of_retries > RECOVERY_LOOP the loop is cut, see max_runs).
+  recovery that succeeds (main again, and so on while retry_count_ <
+  number_of_retries: main up to N+1 runs, the recovery up to N, see max_runs).
   `rerun` ticks the k-th run (k >= 2) of a child as run "@<node>.<k>": its
   leaves' choices are named `<choice>@<node>.<k>` (`run_suffixes`), and it
   starts from the memory its last run left (halted as BT.CPP halts).
@@ -43,23 +43,16 @@ def choice_name(n: m.BtNode) -> str | None:
     return f"{n.id}.{word}" if word else None
 
 
-# RecoveryNode's loop goes on in the same tick (as BT.CPP) for number_of_retries
-# <= RECOVERY_LOOP: main twice, the recovery once. With more retries the model
-# cuts the loop after one run of each child (running; it goes on at the next
-# tick): each further run is a copy of the child's subtree in the lowering, and
-# for Nav2's root RecoveryNode (6 retries, the whole navigation subtree) one
-# copy already costs 0.1 -> 18 s CPU on NuSMV (docs/btcpp-semantics.md).
-RECOVERY_LOOP = 1
-
-
 def max_runs(n: m.BtNode, i: int) -> int:
-    """How often n can tick its child i in one tick (BT.CPP's loops; RecoveryNode cut, above)."""
+    """How often n can tick its child i in one tick (BT.CPP's loops): Repeat /
+    Retry twice; RecoveryNode's main N+1 times, its recovery N times
+    (retry_count_ goes 0..N in recovery_node.cpp's while loop; at least 1)."""
     if n.bt in ("Repeat", "RetryUntilSuccessful"):
         c = n.port("num_cycles" if n.bt == "Repeat" else "num_attempts")
         return 2 if c == -1 or c >= 2 else 1
-    if n.bt == "RecoveryNode":  # main N+1 times, the recovery N times (retry_count_ <= N)
+    if n.bt == "RecoveryNode":
         retries = n.port("number_of_retries")
-        return retries + (1 if i == 0 else 0) if retries <= RECOVERY_LOOP else 1
+        return max(1, retries + (1 if i == 0 else 0))
     return 1
 
 
@@ -474,9 +467,8 @@ def _pipeline(ip, n, t, mem):
 def _recovery(ip, n, t, mem):
     """RecoveryNode { main; recovery } (recovery_node.cpp's while loop, all
     in one tick): main fails → recovery; recovery succeeds → retry count+1
-    and main again at once, while retry_count_ < number_of_retries (cut
-    after one run of each child when number_of_retries > RECOVERY_LOOP:
-    running, the loop goes on at the next tick); a skipped recovery is
+    and main again at once, while retry_count_ < number_of_retries (so main
+    runs up to N+1 times, the recovery up to N); a skipped recovery is
     failure without halt(): the count is kept."""
     idx, rc, _ = mem[n.id]
     limit = n.port("number_of_retries")
@@ -487,9 +479,6 @@ def _recovery(ip, n, t, mem):
         return rerun(ip, n, i, runs[i], t, mem)
 
     while rc <= limit:
-        if runs[idx] == max_runs(n, idx):  # cut: child idx goes on at the next tick
-            _set(t, n, (idx, rc, False))
-            return R
         if idx == 0:
             s = tick_child(0)
             if s == R:
@@ -499,9 +488,6 @@ def _recovery(ip, n, t, mem):
                 _set(t, n, default(n))
                 return s
             idx = 1
-            if runs[1] == max_runs(n, 1):
-                _set(t, n, (1, rc, False))
-                return R
         s = tick_child(1)
         if s == R:
             _set(t, n, (1, rc, False))
