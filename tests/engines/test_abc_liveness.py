@@ -58,3 +58,23 @@ def test_gf_agrees_with_nusmv_and_interpreter(seed, abc, nusmv, tmp_path):
             assert trace.loop_start is not None
             confirm(model, monitors, trace)
             assert trace.confirmed
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_bmc_pdr_agrees_with_nusmv(seed, abc, nusmv, tmp_path, monkeypatch):
+    """`bmc-pdr` (the liveness default): bmc3 finds the lassos, pdr proves the rest."""
+    import btm_verify.engines.abc as abc_module
+
+    monkeypatch.setattr(abc_module, "LASSO_SLICE", 1.0)
+    model, monitors = gf_model(seed)
+    ts = lower(model, monitors)
+    smv = tmp_path / "m.smv"
+    smv.write_text(render(ts))
+    props = [Property(p.name, p.kind) for p in ts.specs]
+    by_nusmv = {r.name: r.verdict for r in nusmv.check(smv, props)}
+    assert abc.auto_method("ctl") == "bmc-pdr"
+    for res in abc.check(AigerProblem(ts, smv), props, method="auto", timeout=60):
+        assert res.verdict == by_nusmv[res.name], f"seed {seed} {res.name}: ABC {res.message}"
+        assert res.method == "bmc-pdr"
+        found_by = "bmc3 found it" if res.verdict == "violated" else "none in 1 s of bmc3, pdr:"
+        assert res.message.startswith(f"bmc-pdr: {found_by}"), res.message

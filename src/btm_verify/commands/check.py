@@ -37,11 +37,11 @@ def add_arguments(p):
     add_nodes_arguments(p)  # for a BT.CPP XML file (docs/btcpp-import.md)
     p.add_argument("--all", action="store_true", help="check every spec of the model (the default without --spec)")
     p.add_argument("--engine", metavar="PATH|NAME", help="model checker: a binary path, or nuxmv / nusmv / abc / portfolio")
-    p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove", "kind"],
+    p.add_argument("--method", choices=["auto", "bdd", "bmc", "ic3", "pdr", "int", "bmc3", "dprove", "kind", "bmc-pdr"],
                    default="auto",
                    help="auto (the default): NuSMV's BDDs race ABC on 2+ cores unless --engine or "
                         "BTM_VERIFY_ENGINE names one engine; bdd, bmc, ic3: the BDD engine's; pdr, int, "
-                        "bmc3, dprove, kind: ABC's (docs/checking-and-engines.md)")
+                        "bmc3, dprove, kind, bmc-pdr: ABC's (docs/checking-and-engines.md)")
     p.add_argument("--bound", type=nonnegative_int, metavar="K", help="BMC bound (default 20 with --method bmc); k-induction depth with kind (default 3)")
     p.add_argument("--timeout", type=timeout_arg, metavar="S", help=timeout_help())
     p.add_argument("--interactive", action="store_true", help="one interactive engine session for all specs")

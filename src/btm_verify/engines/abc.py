@@ -16,7 +16,9 @@ at the timeout.
 Methods: ``pdr`` (IC3/PDR, the default), ``int`` (interpolation), ``bmc3``
 (bounded, `--bound` frames), ``dprove`` (ABC's combined prover), ``kind``
 (k-induction, `ind`, up to `--bound` frames, default 3; `pdr` when it is
-undecided). ``ic3`` means ``pdr`` here, ``bmc`` means ``bmc3``.
+undecided), ``bmc-pdr`` (`bmc3` for at most `LASSO_SLICE` seconds, then `pdr`:
+the default for liveness, whose short lassos bounded search finds at once and
+pdr only after minutes). ``ic3`` means ``pdr`` here, ``bmc`` means ``bmc3``.
 """
 from __future__ import annotations
 
@@ -35,10 +37,13 @@ from .base import Engine, resolve_timeout, start_timeout
 from .output import memory_limiter
 from .results import Property, PropertyResult
 
-ABC_METHODS = ("pdr", "int", "bmc3", "dprove", "kind")
+ABC_METHODS = ("pdr", "int", "bmc3", "dprove", "kind", "bmc-pdr")
 #: the ABC commands a method needs (its own name if not listed)
-NEEDS = {"kind": ("bmc3", "ind", "pdr")}
+NEEDS = {"kind": ("bmc3", "ind", "pdr"), "bmc-pdr": ("bmc3", "pdr")}
 KIND_DEPTH = 3  # `--method kind` without --bound: k-induction up to 3 frames
+#: `bmc-pdr`: seconds of bounded search before pdr. Dense 50x50 without the loop
+#: monitor: bmc3 finds the 3-tick lasso in 0.4 s, pdr alone takes 264 s.
+LASSO_SLICE = 5.0
 #: what the generic method names mean for ABC (`auto`: see ABC.auto_method)
 ALIASES = {"auto": "pdr", "ic3": "pdr", "bmc": "bmc3"}
 _BANNER = re.compile(r"UC Berkeley, ABC (\S+)")
@@ -98,15 +103,16 @@ class ABC(Engine):
         m = ALIASES.get(method, method)
         if m not in ABC_METHODS:
             raise BtmError(f"ABC has no method {method!r}",
-                           hint="use pdr, int, bmc3, dprove, kind (or auto / ic3 / bmc), or --engine nusmv for BDDs")
+                           hint="use pdr, int, bmc3, dprove, kind, bmc-pdr (or auto / ic3 / bmc), or --engine nusmv for BDDs")
         if m not in self.capabilities:
             raise BtmError(f"ABC {self.version} at {self.path} has no `{m}` command")
         return m
 
     def auto_method(self, kind: str) -> str:
         """`kind` for invariants (k-induction settles inductive ones, such as the drone's
-        safety, in one SAT call per frame; else pdr), `pdr` for liveness (l2s)."""
-        return "kind" if kind == "invariant" and "kind" in self.capabilities else "pdr"
+        safety, in one SAT call per frame; else pdr), `bmc-pdr` for liveness (l2s)."""
+        want = "kind" if kind == "invariant" else "bmc-pdr"
+        return want if want in self.capabilities else "pdr"
 
     def abc_command(self, method: str, bound: int | None) -> str:
         """ABC's commands for a method. `dc2` (AIG rewriting; inputs and latches stay as
@@ -158,6 +164,8 @@ class ABC(Engine):
             size = problem.write(prop.name, aig)
             if method == "kind":
                 out, verdict, frames, message = self._k_induction(aig, cex, prop, bound, timeout, t0, memory_limit)
+            elif method == "bmc-pdr":
+                out, verdict, frames, message = self._lasso_first(aig, cex, prop, timeout, t0, memory_limit)
             else:
                 script = f"read_aiger {aig}; {self.abc_command(method, bound)}; print_status; write_cex {cex}"
                 out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit,
@@ -178,7 +186,7 @@ class ABC(Engine):
         kind = "ltl" if prop.kind == "ctl" else prop.kind
         return PropertyResult(name=prop.name, kind=kind, verdict=verdict, engine=self.name,
                               method=method, seconds=round(time.monotonic() - t0, 4),
-                              bound=bound if verdict == "unknown" and method != "kind" else None, trace=trace,
+                              bound=bound if verdict == "unknown" and method not in ("kind", "bmc-pdr") else None, trace=trace,
                               message=f"{message} ({size['ands']} ands, {size['latches']} latches)")
 
     def _k_induction(self, aig, cex, prop, depth, timeout, t0, memory_limit):
@@ -202,6 +210,20 @@ class ABC(Engine):
         out = self.run_script(script, timeout - (time.monotonic() - t0), prop.name, memory_limit, nominal=timeout)
         verdict, frames = parse_status(out, self.name)
         return out, verdict, frames, f"kind: {depth}-induction undecided, pdr: " + _summary(out)
+
+    def _lasso_first(self, aig, cex, prop, timeout, t0, memory_limit):
+        """`bmc-pdr`: `bmc3` for `LASSO_SLICE` seconds (at most a quarter of the limit), then
+        `dc2; pdr` if it found no counterexample. (out, verdict, frames, message)."""
+        slice_ = max(1, int(min(LASSO_SLICE, timeout / 4)))
+        out = self.run_script(f"read_aiger {aig}; bmc3 -T {slice_}; print_status; write_cex {cex}",
+                              timeout - (time.monotonic() - t0), prop.name, memory_limit, nominal=timeout)
+        verdict, frames = parse_status(out, self.name)
+        if verdict == "violated":
+            return out, verdict, frames, f"bmc-pdr: bmc3 found it ({_summary(out)})"
+        out = self.run_script(f"read_aiger {aig}; dc2; pdr; print_status; write_cex {cex}",
+                              timeout - (time.monotonic() - t0), prop.name, memory_limit, nominal=timeout)
+        verdict, frames = parse_status(out, self.name)
+        return out, verdict, frames, f"bmc-pdr: none in {slice_} s of bmc3, pdr: " + _summary(out)
 
     def run_script(self, script: str, timeout: float, what: str, memory_limit: int | None = None,
                    nominal: float | None = None) -> str:

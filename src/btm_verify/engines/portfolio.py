@@ -4,8 +4,8 @@
 ABC (which also carries the .smv path, `problem.smv_path`). For each property
 both sides start at once, each in a thread of its own that runs its engine
 in a process group of its own: the BDD engine with `bdd`, ABC with its best
-method for the kind (`ABC.auto_method`: `kind` for invariants, `pdr` on the
-liveness-to-safety product of `G F p`). The first *verdict* (holds or
+method for the kind (`ABC.auto_method`: `kind` for invariants, `bmc-pdr` on
+the liveness-to-safety product of `G F p`). The first *verdict* (holds or
 violated) wins; an `unknown` or a fault on one side leaves the race to the
 other. The losing side's process groups are killed (SIGKILL) and its thread
 joined before the next property starts, so no process and no temporary file
