@@ -628,8 +628,9 @@ class _Gen:
 
 
 def bt_reorder_conflict(kids) -> bool:
-    from btm_verify.ir.lower.btcpp import _read, _written
-    return any(i != j and _written(a) & _read(b) for i, a in enumerate(kids) for j, b in enumerate(kids))
+    from btm_verify.interp.btcpp import writes
+    from btm_verify.ir.lower.btcpp import _read
+    return any(i != j and writes(a) & _read(b) for i, a in enumerate(kids) for j, b in enumerate(kids))
 
 
 def bt_domain(node) -> tuple:

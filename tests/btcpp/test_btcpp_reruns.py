@@ -72,3 +72,62 @@ def test_retry_second_run_has_its_own_choice():
         state = r.next_state
     assert seen[1] == {("Work", ""): "success", ("Work", "@R.2"): "success"}
     assert seen[2][("Pick", "")] == "failure" and seen[2][("Y", "")] == "running" and ("Pick", "@Y.2") not in seen[2]
+
+
+# RecoveryNode: main and recovery write the same variable. A tick that resumes a
+# running recovery runs recovery, then main (recovery_node.cpp: current_child_idx_
+# is 1), so main's write is the last: x == 1 after tick 1. Lowered in the fixed
+# order main, recovery, the tick would end with the recovery's x == 2.
+WRITE_ORDER = """
+model recovery_write_order
+environment { t: 0..3 = 0 }
+blackboard { x: 0..3 = 0 }
+action Main { x := 1; return if t == 0 then failure else success }
+action Rec { x := 2; return if t == 0 then running else success }
+update { t := min(t + 1, 3) }
+tree RecoveryNode(number_of_retries: 2) Root { Main; Rec }
+spec main_writes_last_in_tick_1 = invariant t == 2 -> x == 1
+spec rec_writes_last_in_tick_0 = invariant t == 1 -> x == 2
+spec show_tick_1 = invariant not (t == 2 and x == 1)
+"""
+
+# after(x, n) for a node that runs several times in one tick is x after its LAST
+# run. Tick 0: Main (x 1) fails, Rec succeeds, Main (x 2), Rec, Main (x 3) fails:
+# retries used up. Tick 1: Main (x 4) succeeds; Rec is not ticked, so after(x, Rec)
+# is x at its place (after Main).
+AFTER_LAST = """
+model recovery_after_last_run
+environment { t: 0..3 = 0 }
+blackboard { x: 0..7 = 0 }
+action Main { x := min(x + 1, 7); return if t == 0 then failure else success }
+action Rec { return success }
+update { t := min(t + 1, 3) }
+tree RecoveryNode(number_of_retries: 2) Root { Main; Rec }
+spec main_last_run = invariant t == 0 -> after(x, Main) == 3
+spec rec_last_run = invariant t == 0 -> after(x, Rec) == 2
+spec rec_not_ticked_at_its_place = invariant t == 1 -> (after(x, Rec) == 4 and not active(Rec))
+spec not_the_first_run = invariant t == 0 -> after(x, Main) == 1
+"""
+ORDER_WANT = {"main_writes_last_in_tick_1": "holds", "rec_writes_last_in_tick_0": "holds", "show_tick_1": "violated"}
+AFTER_WANT = {"main_last_run": "holds", "rec_last_run": "holds", "rec_not_ticked_at_its_place": "holds",
+              "not_the_first_run": "violated"}
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", ["nusmv", "abc"])
+@pytest.mark.parametrize("text,want", [(WRITE_ORDER, ORDER_WANT), (AFTER_LAST, AFTER_WANT)], ids=["order", "after"])
+def test_recovery_runs_in_tick_order(engine, text, want):
+    model = loads(text, "r.bt")
+    res = api.check(model, engine=find_engine(engine))
+    assert res.fault is None, res.fault
+    assert {r.result.name: r.result.verdict for r in res.reports} == want
+    interp = Interpreter(model, {})
+    for name, w in want.items():
+        assert (check_invariant(interp, model.specs[name].expr) is None) == (w == "holds"), name
+    for r in res.reports:
+        assert r.trace is None or r.trace.confirmed, r.result.name
+    if text is WRITE_ORDER:
+        (r,) = [r for r in res.reports if r.result.name == "show_tick_1"]
+        tick = r.trace.ticks[1]
+        assert [x.id for x in tick.nodes] == ["Root", "Rec", "Main"]  # the resumed recovery first
+        assert [(w.var, w.new) for w in tick.writes if w.var == "x"] == [("x", 1)]  # Rec's x := 2 changes nothing

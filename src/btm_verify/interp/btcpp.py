@@ -56,8 +56,61 @@ def max_runs(n: m.BtNode, i: int) -> int:
     return 1
 
 
+def writes(node: m.Node) -> set:
+    """The variables the actions of node's subtree write."""
+    out = set()
+    for x in m.walk(node):
+        if isinstance(x, m.Action):
+            out |= {st.var for st in m.statements(x.body) if getattr(st, "var", None)}
+    return out
+
+
+def apart(n: m.BtNode) -> bool:
+    """A RecoveryNode whose two children write a common variable: its
+    recovery's runs are numbered by their place in the tick (`run_slots`), so
+    that the writes follow the tick order also when a tick resumes a running
+    recovery (recovery, main, recovery, ...; else main, recovery, main, ...).
+    Otherwise the order of the two children's runs changes no variable's
+    value (neither reads what the other writes: ir/lower/btcpp.py refuses
+    that), and the cheaper numbering (k-th run) is kept."""
+    return n.bt == "RecoveryNode" and bool(writes(n.children[0]) & writes(n.children[1]))
+
+
+def run_slots(n: m.BtNode, i: int) -> range:
+    """The run numbers k of child i in one tick (1: the first, named ""; k >= 2:
+    `run_name(n, k)`). By default the k-th run of the child in the tick. For an
+    `apart` RecoveryNode the recovery's run k is the one after main's (k-1)-th
+    run (k = 1: a running recovery resumed before main), so k goes to N+1."""
+    if apart(n) and i == 1:
+        return range(1, n.port("number_of_retries") + 2)
+    return range(1, max_runs(n, i) + 1)
+
+
+def position(n: m.BtNode, i: int, k: int) -> tuple:
+    """Sort key of run k of child i in tick order (an `apart` recovery's run k
+    comes right before main's run k)."""
+    return (k, -1) if i == 1 and apart(n) else (k, i)
+
+
+def tick_runs(n, count: int) -> list[tuple]:
+    """[(k, i)] of n's `count` children (n any node), every run, in tick order."""
+    if not isinstance(n, m.BtNode):
+        return [(1, i) for i in range(count)]
+    return sorted(((k, i) for i in range(count) for k in run_slots(n, i)), key=lambda x: position(n, x[1], x[0]))
+
+
+def step_slots(n: m.BtNode, steps) -> tuple:
+    """Per step (child index, status) of one tick of n: the run number k of
+    its child (run_slots; what `_recovery` numbers its runs)."""
+    seen, out = {}, []
+    for i, _ in steps:
+        seen[i] = seen.get(i, 0) + 1
+        out.append(seen.get(0, 0) + 1 if i == 1 and apart(n) else seen[i])
+    return tuple(out)
+
+
 def run_name(n: m.BtNode, k: int) -> str:
-    """The name of the k-th run (k >= 2) of a child of n in one tick."""
+    """The name of run k (k >= 2) of a child of n in one tick."""
     return f"@{n.id}.{k}"
 
 
@@ -69,14 +122,15 @@ def run_suffixes(root) -> dict:
     def visit(x, runs):
         out[x.id] = runs
         for i, c in enumerate(m.children(x)):
-            more = max_runs(x, i) if isinstance(x, m.BtNode) else 1
-            visit(c, [r + s for r in runs for s in [""] + [run_name(x, k) for k in range(2, more + 1)]])
+            ks = run_slots(x, i) if isinstance(x, m.BtNode) else range(1, 2)
+            visit(c, [r + s for r in runs for s in [run_name(x, k) if k > 1 else "" for k in ks]])
     visit(root, [""])
     return out
 
 
 def rerun(ip, n: m.BtNode, i: int, k: int, t, mem) -> str:
-    """Child i of n ticked for the k-th time in this tick (k = 1: an ordinary tick)."""
+    """Child i of n ticked as its run k of this tick (k = 1: an ordinary tick;
+    k >= 2 after an earlier run, or, for an `apart` recovery, after main's)."""
     c = n.children[i]
     return ip._node(c, t, mem) if k == 1 else ip._rerun(c, run_name(n, k), t, mem)
 
@@ -474,9 +528,9 @@ def _recovery(ip, n, t, mem):
     limit = n.port("number_of_retries")
     runs = [0, 0]
 
-    def tick_child(i):
+    def tick_child(i):  # run numbers as step_slots gives them
         runs[i] += 1
-        return rerun(ip, n, i, runs[i], t, mem)
+        return rerun(ip, n, i, runs[0] + 1 if i == 1 and apart(n) else runs[i], t, mem)
 
     while rc <= limit:
         if idx == 0:

@@ -4,8 +4,9 @@ The interpreter's own reading of the tick, from its event list (it shares
 nothing with the lowering's stage definitions):
 
 * after(x): the value x has at the end of the tick (the next state's);
-* after(x, n) when n was ticked: x right after n's `NodeExit` event, replaying
-  the tick's `Write` events in order from the pre-tick value;
+* after(x, n) when n was ticked: x right after n's last `NodeExit` event (a
+  node that a BT.CPP loop ticks several times in the tick: its last run),
+  replaying the tick's `Write` events in order from the pre-tick value;
 * after(x, n) when n was not ticked: x at n's place in the tree, i.e. after
   the last write made by a node that comes, in pre-order, no later than the
   last node of n's subtree (the environment update comes after every node).
@@ -59,12 +60,13 @@ def stage_values(interp, wanted, state, tick) -> dict:
 
 
 def _after_exit(value, var, node, events):
+    out = value
     for ev in events:
         if isinstance(ev, Write) and ev.var == var:
             value = ev.new
         elif isinstance(ev, NodeExit) and ev.node == node:
-            return value
-    return value
+            out = value
+    return out
 
 
 def _at_place(interp, value, var, node, events):

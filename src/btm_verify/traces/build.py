@@ -12,8 +12,8 @@ tick i's definitions (statuses, stages, monitor steps). So:
 """
 from __future__ import annotations
 
-from ..dsl.model import BtNode, MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
-from ..interp.btcpp import max_runs, run_name
+from ..dsl.model import MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
+from ..interp.btcpp import run_name, tick_runs
 from ..errors import EngineError
 from ..ltl.formula import atoms
 from ..ir.ts import domain
@@ -75,10 +75,6 @@ class _State:
                 target[slot].add(key[-1])
 
 
-def rerun_count(node, i: int) -> int:
-    return max_runs(node, i) if isinstance(node, BtNode) else 1
-
-
 def _nodes(model, st: _State) -> list[NodeRun]:
     """The runs of the nodes in tick order: pre-order, and the runs of a child
     that a BT.CPP loop ticks again in the tick after its first (RecoveryNode:
@@ -90,8 +86,7 @@ def _nodes(model, st: _State) -> list[NodeRun]:
             return
         out.append(NodeRun(node.id, node.name, node.kind, depth, st.status.get((node.id, run)), run))
         kids = children(node)
-        more = [rerun_count(node, i) for i in range(len(kids))]
-        for k, i in sorted((k, i) for i in range(len(kids)) for k in range(1, more[i] + 1)):
+        for k, i in tick_runs(node, len(kids)):
             visit(kids[i], depth + 1, run + (run_name(node, k) if k > 1 else ""))
 
     visit(model.root, 0, "")

@@ -19,10 +19,12 @@ the children's; there the lowering refuses children that read what a
 sibling writes (the stages would be out of order).
 
 A child that n ticks again in the same tick (Repeat/Retry/RecoveryNode:
-a path whose steps name the child twice) is lowered once per run k, in
-tick order ((k, child) sorted): run k >= 2 is a copy of the child's subtree
-named `@<n>.<k>` (`_bt_rerun`), active when some path prefix before its
-k-th step holds; cond(p) reads each step's run. A BT.CPP node's memory is
+a path whose steps name the child twice) is lowered once per run k
+(interp/btcpp.run_slots, step_slots), in tick order (`position`: by k, and
+a RecoveryNode whose children write has its recovery's run k right before
+main's run k, so a resumed recovery comes first): run k >= 2 is a copy of
+the child's subtree named `@<n>.<k>` (`_bt_rerun`), active when some path
+prefix before its step holds; cond(p) reads each step's run. A BT.CPP node's memory is
 one VAR; each run's next value reads the value the last run left
 (`_bt_mem_cur`) and keeps it when its run does not happen (`_bt_guard`);
 the last run's value is the VAR's next.
@@ -54,7 +56,7 @@ class BtCpp:
             self._bt_frozen, self._bt_aliases, self._bt_owner = {}, {}, {}
             self._bt_mem_vars, self._bt_mem_cur, self._bt_guard = {}, {}, TRUE
         table = paths(n, self.poss)
-        occ = {p: _occurrences(p.steps) for p in table}
+        occ = {p: B.step_slots(n, p.steps) for p in table}
         dom = B.domain(n) if B.default(n) is not None else None
         mem = old = None
         if dom is not None and len({p.mem for p in table}) > 1:
@@ -65,9 +67,9 @@ class BtCpp:
         var = self.expr(n.var, env) if n.var is not None else None
         if n.bt in _REORDERING:
             self._bt_check_order(n)
-        # the runs of the children in tick order: (k, child), k-th time the child is ticked in this tick
+        # the runs of the children in tick order: (k, child), run k of the child in this tick (B.run_slots)
         keys = sorted({(k, i) for p in table for (i, _), k in zip(p.steps, occ[p])}
-                      | {(1, j) for j in range(len(n.children))})
+                      | {(1, j) for j in range(len(n.children))}, key=lambda x: B.position(n, x[1], x[0]))
         copy_st: dict = {}
         st_of = self._bt_status_refs(n, keys, copy_st)
 
@@ -221,7 +223,7 @@ class BtCpp:
         return {j: and_(below, or_(*cs))} if cs else {}
 
     def _bt_check_order(self, n):
-        written = [_written(c) for c in n.children]
+        written = [B.writes(c) for c in n.children]
         read = [_read(c) for c in n.children]
         for i, w in enumerate(written):
             for j, r in enumerate(read):
@@ -254,23 +256,6 @@ class BtCpp:
                                 Provenance("memory", node=n.id, detail="btcpp_next", run=self._bt_run)))
         mem.next = after  # the last run's value is the next state
         self._bt_mem_cur[n.id] = after
-
-
-def _occurrences(steps) -> tuple:
-    """Per step of a path: k, the how-many-th time its child is ticked in the path."""
-    seen, out = {}, []
-    for i, _ in steps:
-        seen[i] = seen.get(i, 0) + 1
-        out.append(seen[i])
-    return tuple(out)
-
-
-def _written(node) -> set:
-    out = set()
-    for x in M.walk(node):
-        if isinstance(x, M.Action):
-            out |= {s.var for s in M.statements(x.body) if hasattr(s, "var")}
-    return out
 
 
 def _read(node) -> set:

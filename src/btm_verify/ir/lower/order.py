@@ -58,8 +58,7 @@ def subtree_blocks(ts: TransitionSystem, model, owner: dict) -> list[tuple[str, 
             out.append((f"{_kind(n)} {n.name}{' run ' + run if run else ''}: memory, choices, pinned statuses "
                         "(by subtree: the BDD variable order)", names))
         kids = M.children(n)
-        more = [B.max_runs(n, i) if isinstance(n, M.BtNode) else 1 for i in range(len(kids))]
-        for k, i in sorted((k, i) for i in range(len(kids)) for k in range(1, more[i] + 1)):
+        for k, i in B.tick_runs(n, len(kids)):
             visit(kids[i], run + (B.run_name(n, k) if k > 1 else ""))
     visit(model.root, "")
     return out

@@ -6,11 +6,17 @@ built for the variable at that point of the tick (a stage define
 stages after every node (in tree order, as statements run), `specs` the
 stages at the end of the tick (after the environment update); specs are
 lowered last, so every node's stages exist when a spec reads them.
+
+A node that a BT.CPP loop ticks several times in one tick (Repeat, Retry,
+RecoveryNode) has one stage per run, in tick order; after(x, n) is x after
+n's last run in the tick (the last run whose activity holds), and, when no
+run happened, after the last run's place (what the nodes before it wrote).
 """
 from __future__ import annotations
 
 from ...errors import InternalError
 from ..ts import TRUE
+from .nodes import case
 
 
 class Stages:
@@ -18,7 +24,8 @@ class Stages:
 
     def node(self, n, act, env, alive=TRUE) -> dict:
         env = super().node(n, act, env, alive)
-        self.__dict__.setdefault("stage_envs", {}).setdefault(n.id, env)  # a BT.CPP re-run: after the first
+        act_name = self.ts.nodes[n.id][1]  # this run's activity
+        self.__dict__.setdefault("stage_envs", {}).setdefault(n.id, []).append((act_name, env))
         return env
 
     def specs(self, env_final):
@@ -29,6 +36,12 @@ class Stages:
         if not spec:
             raise InternalError(f"after({e.name}) outside a spec")
         envs = self.__dict__.get("stage_envs", {})
+        if e.at is None:
+            return envs[None][e.name]
         if e.at not in envs:
             raise InternalError(f"after({e.name}, {e.at}): node {e.at} has not been lowered")
-        return envs[e.at][e.name]
+        runs = envs[e.at]
+        if len(runs) == 1:
+            return runs[0][1][e.name]
+        last = runs[-1][1][e.name]  # no run: at the last run's place
+        return case([(self._sref(a), stages[e.name]) for a, stages in reversed(runs)], last)
