@@ -11,6 +11,8 @@ trace shows both runs of the leaf in tick 1, confirmed by the interpreter.
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from btm_verify import api
@@ -131,3 +133,31 @@ def test_recovery_runs_in_tick_order(engine, text, want):
         tick = r.trace.ticks[1]
         assert [x.id for x in tick.nodes] == ["Root", "Rec", "Main"]  # the resumed recovery first
         assert [(w.var, w.new) for w in tick.writes if w.var == "x"] == [("x", 1)]  # Rec's x := 2 changes nothing
+
+
+def test_root_retries_used_means_failed_with_the_retries_used_up(tmp_path):
+    """btcpp/spec_interface.py's `root_retries_used` (failure(root) and the
+    recovery neither failed nor was skipped in the tick) with the full loop,
+    where a status atom means "some run in this tick": on every reachable tick
+    of a RecoveryNode with 2 retries it holds iff the root failed and its last
+    child run in the tick was main failing, i.e. recovery_node.cpp's `FAILURE`
+    with retry_count_ == number_of_retries (its only other ways to fail end with
+    the recovery's run)."""
+    from btm_verify.btcpp import load_xml
+    from btm_verify.interp.explore import reachable_pairs
+    root = Path(__file__).parents[2]
+    spec = tmp_path / "used.spec"
+    spec.write_text("spec used = invariant root_retries_used\n")
+    model = load_xml(root / "tests" / "fixtures" / "btcpp" / "recovery_round_robin.xml", spec_files=[str(spec)])
+    interp = Interpreter(model, {})
+    rn = model.root
+    main, rec = (c.id for c in rn.children)
+    seen = {True: 0, False: 0}
+    loops = 0
+    for state, _, r in reachable_pairs(interp):
+        kids = [(nid, s) for (nid, _run), s in r.runs.items() if nid in (main, rec)]
+        want = r.statuses[rn.id] == "failure" and kids[-1] == (main, "failure")
+        assert interp.holds(model.specs["used"].expr, state, r) == want, (state, r.runs)
+        seen[want] += r.statuses[rn.id] == "failure"
+        loops += sum(nid == main for nid, _ in kids) == 3
+    assert seen[True] and seen[False] and loops  # both kinds of failure, and ticks with main run 3 times
