@@ -4,7 +4,7 @@
 expanded; ``not (a U b) = not a R not b``, ``not (a R b) = not a U not b``,
 ``not (a W b) = not b U (not a and not b)``, ``not X a = X not a``,
 ``not G a = F not a``), folding constants on the way (``X true = true``,
-``a W false``... see `_simplify`). A formula is *syntactically safe* when its
+``p and not p = false``, ... see `_simplify`). A formula is *syntactically safe* when its
 NNF has no F and no U (only X, G, W, R and boolean connectives): every
 violating word then has a finite bad prefix. Its negation is *syntactically
 co-safe* (X, F, U only). `safety_conjuncts` splits a safe formula into
@@ -63,11 +63,11 @@ def _simplify(f: Formula) -> Formula:
     if isinstance(f, BinOp):
         a, b = f.left, f.right
         if f.op == "and":
-            if a == FALSE or b == FALSE:
+            if a == FALSE or b == FALSE or _complementary(a, b):
                 return FALSE
             return b if a == TRUE else a if b == TRUE else f
         if f.op == "or":
-            if a == TRUE or b == TRUE:
+            if a == TRUE or b == TRUE or _complementary(a, b):
                 return TRUE
             return b if a == FALSE else a if b == FALSE else f
         if f.op == "U":  # a U true = true, a U false = false, false U b = b, true U b = F b
@@ -83,6 +83,11 @@ def _simplify(f: Formula) -> Formula:
                 return TRUE
             return b if a == FALSE else UnOp("G", a) if b == FALSE else f
     return f
+
+
+def _complementary(a: Formula, b: Formula) -> bool:
+    """a and b are an atom and its negation (p and not p)."""
+    return (isinstance(a, Not) and a.arg == b) or (isinstance(b, Not) and b.arg == a)
 
 
 def _ops(f: Formula):
