@@ -5,9 +5,11 @@
     python scripts/bench_nav2.py --only recovery        # trees whose name contains "recovery"
     python scripts/bench_nav2.py --order groups --timeout 120 --no-round-trip   # the old VAR order
     python scripts/bench_nav2.py --abc                  # also the invariants on ABC (pdr)
+    python scripts/bench_nav2.py --engine abc --specs FILE   # every spec on ABC (invariants, LTL safety)
 
 Each tree runs in a fresh process: import (with specs/nav2_leaves.bt), lower,
-check every spec of specs/nav2.spec on NuSMV (BDD), then (unless
+check every spec of specs/nav2.spec (or --specs) on NuSMV (BDD; --engine abc:
+on ABC), then (unless
 --no-round-trip) export, import the export and check it again; the verdicts
 of the two must agree. `--order subtree` (default) is the lowering's VAR
 order by subtree (ir/lower/order.py), `--order groups` the three groups of
@@ -16,7 +18,7 @@ verdicts, the CPU seconds of the process and of every engine it waited for
 (getrusage of the children, so other jobs on a shared machine count less
 than in the wall time, which is reported too) and the load average before
 and after. Writes bench_results/nav2.csv (bench_results/nav2_<order>.csv
-with --order groups).
+with --order groups, nav2_abc.csv with --engine abc).
 """
 from __future__ import annotations
 
@@ -45,15 +47,16 @@ from btm_verify.pipeline import MonitorOptions, lower_model
 xml, order, timeout, round_trip, abc = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4] == "1", sys.argv[5] == "1"
 specs, leaves = [sys.argv[6]], sys.argv[7]
 opts = LowerOptions(gf_as_ctl=True, subtree_order=order == "subtree")
-nusmv = find_engine("nusmv")
+nusmv = find_engine(sys.argv[8])
 
 def run(path, engine, names=None):
     model = load_xml(path, spec_files=specs, leaves=leaves)
     lowered = lower_model(model, MonitorOptions(), opts)
     res = api.check(lowered, specs=names, engine=engine, timeout=timeout)
-    if res.fault is not None:
-        raise SystemExit(f"{path}: {res.fault}")
     out = {r.result.name: r.result.verdict for r in res.reports}
+    if res.fault is not None:  # a timeout: the specs without a verdict say so
+        print(f"{path}: {res.fault}", file=sys.stderr)
+        out.update({s: "fault" for s in (names or model.specs) if s not in out})
     return model, out, {r.result.name: r.result.seconds for r in res.reports}
 
 model, verdicts, seconds = run(xml, nusmv)
@@ -78,7 +81,7 @@ def run_one(xml: Path, args) -> dict:
     w0 = time.perf_counter()
     p = subprocess.run([sys.executable, "-c", _CHILD, str(xml), args.order, str(args.timeout),
                         "0" if args.no_round_trip else "1", "1" if args.abc else "0",
-                        str(ROOT / "specs" / "nav2.spec"), str(ROOT / "specs" / "nav2_leaves.bt")],
+                        str(Path(args.specs).resolve()), str(ROOT / "specs" / "nav2_leaves.bt"), args.engine],
                        capture_output=True, text=True, cwd=ROOT)
     wall = time.perf_counter() - w0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -99,6 +102,8 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=600, help="seconds per spec (default 600)")
     ap.add_argument("--no-round-trip", action="store_true", help="skip the export + re-import check")
     ap.add_argument("--abc", action="store_true", help="also check the invariant specs on ABC")
+    ap.add_argument("--engine", default="nusmv", choices=("nusmv", "abc"), help="the engine of the main check")
+    ap.add_argument("--specs", default=str(ROOT / "specs" / "nav2.spec"), help="the spec file (default specs/nav2.spec)")
     args = ap.parse_args()
     trees = sorted(p for p in TREES.glob("*.xml") if not args.only or any(s in p.stem for s in args.only))
     rows = []
@@ -110,7 +115,8 @@ def main() -> None:
         cells = [f"{r['verdicts'].get(s, '-')} {r['seconds'].get(s, 0):.1f}s" for s in SPECS]
         print(f"{r['tree']:60} " + " ".join(f"{c:>22}" for c in cells)
               + f" {r['cpu']:7.1f} {r['wall']:7.1f} {r['load_before']:4.1f}-{r['load_after']:<4.1f}", flush=True)
-    out = ROOT / "bench_results" / ("nav2.csv" if args.order == "subtree" else f"nav2_{args.order}.csv")
+    tag = "".join(f"_{x}" for x in (args.order if args.order != "subtree" else "", args.engine if args.engine != "nusmv" else "") if x)
+    out = ROOT / "bench_results" / f"nav2{tag}.csv"
     out.parent.mkdir(exist_ok=True)
     with out.open("w", newline="") as f:
         w = csv.writer(f)

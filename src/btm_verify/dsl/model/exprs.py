@@ -90,7 +90,8 @@ class Stage(Expr):
     current state. `at` None: its value at the end of the tick (`after(x)`,
     `x'`: the next state's value); `at` a node id: its value right after that
     node's place in the tick (`after(x, n)`): the stages written by n and every
-    node ticked before it; when n is not ticked in this tick, the value at
+    node ticked before it (n ticked several times in the tick by a BT.CPP
+    loop: after its last run); when n is not ticked in this tick, the value at
     that point anyway (what the nodes before it wrote). Without `after`, a
     spec reads the value before the tick."""
 
