@@ -77,6 +77,8 @@ class _Lowerer(Stages, Symbols, Expressions, Nodes, BtCpp, Statements, Monitors,
         self.materialize()
         if self.opts.subtree_order and has_btcpp(model.root):
             self.ts.var_blocks = subtree_blocks(self.ts, model, getattr(self, "_bt_owner", {}))
+            if self.safety_vars:  # after the tree's blocks: they read the whole tick's statuses
+                self.ts.var_blocks.append(("spec monitors (ir/lower/safety.py)", list(self.safety_vars)))
         self.ts.defines = topo(self.ts.defines)
         return self.ts
 

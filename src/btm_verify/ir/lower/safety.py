@@ -19,6 +19,8 @@ from ..ts import BOOL, FALSE, Case, Const, IntT, Ref, and_, eq, not_, or_
 class SafetySpecs:
     """Mixin of the lowering (needs `Symbols`, `Expressions`)."""
 
+    safety_vars: list  # the monitor state variables, declared after a BT.CPP tree's VAR blocks
+
     def safety_invariant(self, name: str, monitors: list[SafetyMonitor], env):
         """The invariant expression of a safe spec lowered as its conjunct monitors."""
         live = []
@@ -38,6 +40,7 @@ class SafetySpecs:
                                 comment=f"spec {name}: state of the monitor of conjunct {k} before the tick")
             # a StateVar made by state_var gets provenance only when given one: none here
             self.prov.pop(sv.name, None)
+            self.safety_vars.append(sv.name)
             succ = self.define(f"{sanitize(name)}_succ{k}", _successor(dfa, Ref(sv.name), atoms), qt,
                                comment=f"spec {name}: monitor {k} after reading this tick")
             sv.next = Ref(succ)

@@ -37,6 +37,7 @@ class Symbols:
         self.shared: dict = {}
         self.n_shared = 0
         self.def_by_name: dict = {}
+        self.safety_vars: list = []  # ir/lower/safety.py
 
     def _symbols(self):
         """One legal SMV symbol for every enum member, status, verdict and `pending`."""
