@@ -30,3 +30,4 @@ nav:
   - Campaigns (the check matrix on Dask): campaigns.md
   - The ABC engine (IC3/PDR, AIGER) and the portfolio: engines-abc.md
   - Migrating from BehaVerify (import .tree, per-spec timeouts): migrating-from-behaverify.md
+  - Safety LTL specs as invariants (ABC, NuSMV INVARSPEC): specs-safety.md

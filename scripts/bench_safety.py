@@ -4,7 +4,8 @@
     .venv/bin/python scripts/bench_safety.py [TREE.xml ...] [--ctl-spec FILE] [--timeout S]
         [--configs ctl,ltl-nusmv,inv-nusmv,inv-abc,inv-portfolio] [--csv PATH]
 
-For each tree (default: Nav2's trees in tests/fixtures/nav2_bts) and each
+For each tree (default: Nav2's trees in tests/fixtures/nav2_bts; a .bt model
+takes --specs as an extra spec file, --leaves is for XML only) and each
 spec of specs/nav2.spec, one fresh process per configuration checks the one
 spec (api.check) and reports verdict, method and CPU seconds (its own plus
 its engine processes'):
@@ -41,7 +42,8 @@ from btm_verify.ir.lower import LowerOptions
 from btm_verify.pipeline import MonitorOptions, lower_model
 xml, spec_file, leaves, spec, config, timeout = sys.argv[1:7]
 t0 = time.monotonic()
-model = load_xml(xml, spec_files=[spec_file], leaves=leaves)
+model = load_xml(xml, spec_files=[spec_file], leaves=leaves) if xml.endswith(".xml") else \
+    api.load(xml, spec_files=[spec_file])
 opts = LowerOptions(gf_as_ctl=True, safety_as_invariant=(config != "ltl-nusmv"))
 lowered = lower_model(model, MonitorOptions(), opts, [])
 engine = choose_engine(config.split("-")[-1] if config.startswith("inv-") else "nusmv", "auto", float(timeout))
