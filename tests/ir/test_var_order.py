@@ -51,7 +51,9 @@ def test_blocks_follow_the_tree_in_pre_order():
     # the root's memory comes first, and the recovery memory sits next to its own leaves' choices
     assert decl[0] == "bt_NavigateRecovery"
     i = decl.index("bt_RecoveryActions")
-    assert "ch_ClearLocalCostmap_Subtree_ClearLocalCostmap_Subtree_result_1" in decl[i:i + 6]
+    # (after the RoundRobin's and its first child's pinned status and next memory, which the
+    # root RecoveryNode's re-runs read)
+    assert "ch_ClearLocalCostmap_Subtree_ClearLocalCostmap_Subtree_result_1" in decl[i:i + 8]
     assert sorted(decl) == sorted(_declared(_lowered(NAV2, False)[1].smv))  # the same VARs
 
 
