@@ -7,8 +7,9 @@
 For each tree (default: Nav2's trees in tests/fixtures/nav2_bts; a .bt model
 takes --specs as an extra spec file, --leaves is for XML only) and each
 spec of specs/nav2.spec, one fresh process per configuration checks the one
-spec (api.check) and reports verdict, method and CPU seconds (its own plus
-its engine processes'):
+spec (api.check, so the model's lemmas first) and reports verdict, method and
+CPU seconds (the whole process: load, lowering, lemmas, the spec, plus its
+engine processes'):
 
 * ``ctl``: the CTL spec of the same name from --ctl-spec (the library before
   the LTL rewrite), NuSMV;
@@ -17,7 +18,8 @@ its engine processes'):
   over its monitors (ir/lower/safety.py) on NuSMV, ABC, the portfolio race.
 
 A spec without a CTL form in --ctl-spec is skipped for ``ctl``. The table is
-printed; --csv writes it (bench_results/ by default).
+printed; --csv writes it (bench_results/ by default). --alone lowers each spec
+without the model's other specs.
 """
 from __future__ import annotations
 
@@ -40,24 +42,28 @@ from btm_verify.btcpp import load_xml
 from btm_verify.engines.abc import choose_engine
 from btm_verify.ir.lower import LowerOptions
 from btm_verify.pipeline import MonitorOptions, lower_model
-xml, spec_file, leaves, spec, config, timeout = sys.argv[1:7]
+xml, spec_file, leaves, spec, config, timeout, alone = sys.argv[1:8]
 t0 = time.monotonic()
 model = load_xml(xml, spec_files=[spec_file], leaves=leaves) if xml.endswith(".xml") else \
     api.load(xml, spec_files=[spec_file])
+if alone == "1":  # the spec (and the lemmas) only: no other spec's monitor in the .smv
+    model.specs = {k: v for k, v in model.specs.items() if k == spec or v.lemma}
 opts = LowerOptions(gf_as_ctl=True, safety_as_invariant=(config != "ltl-nusmv"))
 lowered = lower_model(model, MonitorOptions(), opts, [])
 engine = choose_engine(config.split("-")[-1] if config.startswith("inv-") else "nusmv", "auto", float(timeout))
 res = api.check(lowered, specs=[spec], engine=engine, timeout=float(timeout))
-r = res.reports[0].result if res.reports else None
+rep = next((x for x in res.reports if x.result.name == spec), None)  # the model's lemmas come first
+r = rep.result if rep else None
 ru = [resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
 print(json.dumps({"verdict": r.verdict if r else "fault: " + str(res.fault), "method": r.method if r else "",
-                  "ticks": len(res.reports[0].trace.ticks) if res.reports and res.reports[0].trace else None,
+                  "ticks": len(rep.trace.ticks) if rep and rep.trace else None,
                   "cpu": sum(u.ru_utime + u.ru_stime for u in ru), "wall": time.monotonic() - t0}))
 """
 
 
-def run(xml, spec_file, leaves, spec, config, timeout) -> dict:
-    cmd = [sys.executable, "-c", CHILD, str(xml), str(spec_file), str(leaves), spec, config, str(timeout)]
+def run(xml, spec_file, leaves, spec, config, timeout, alone=False) -> dict:
+    cmd = [sys.executable, "-c", CHILD, str(xml), str(spec_file), str(leaves), spec, config, str(timeout),
+           "1" if alone else "0"]
     t0 = time.monotonic()
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout * 1.5 + 60)
@@ -84,6 +90,9 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=float, default=120)
     ap.add_argument("--configs", default=",".join(CONFIGS))
     ap.add_argument("--only", default="", help="comma-separated spec names (default: the LTL ones)")
+    ap.add_argument("--alone", action="store_true",
+                    help="lower each spec without the model's other specs (NuSMV has no cone of influence: "
+                         "every safe spec's monitor VARs are in every check's .smv)")
     ap.add_argument("--csv", type=Path, default=ROOT / "bench_results" / "bench_safety.csv")
     args = ap.parse_args(argv)
     trees = args.trees or sorted((ROOT / "tests" / "fixtures" / "nav2_bts").glob("*.xml"))
@@ -101,7 +110,7 @@ def main(argv=None) -> int:
                 if config == "ctl" and spec not in ctl_specs:
                     continue
                 spec_file = args.ctl_spec if config == "ctl" else args.specs
-                r = run(xml, spec_file, args.leaves, spec, config, args.timeout)
+                r = run(xml, spec_file, args.leaves, spec, config, args.timeout, args.alone)
                 row = {"tree": xml.stem, "spec": spec, "config": config, **r, "load": round(os.getloadavg()[0], 2)}
                 rows.append(row)
                 cpu = f"{r['cpu']:.1f}" if r["cpu"] is not None else "-"

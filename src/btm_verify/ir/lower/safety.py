@@ -7,10 +7,12 @@ after reading this tick's letter (the spec's atoms on the pre-tick state
 and the tick's node statuses). ``next(q) = succ``. The invariant is
 "no ``succ`` is dead": at trace state i it covers ticks 0..i, so a
 counterexample is the finite path up to the tick that completes a bad prefix.
+A conjunct ``G c`` with c free of temporal operators needs no monitor: it is c.
 The monitor symbols have no provenance: traces show the model, not them.
 """
 from __future__ import annotations
 
+from ...ltl import formula as L
 from ...monitors.safety import SafetyMonitor
 from ..names import sanitize
 from ..ts import BOOL, FALSE, Case, Const, IntT, Ref, and_, eq, not_, or_
@@ -27,6 +29,10 @@ class SafetySpecs:
         for k, m in enumerate(monitors):
             if m.dead is None:
                 continue  # this conjunct has no bad prefix
+            c = m.conjunct
+            if isinstance(c, L.UnOp) and c.op == "G" and not L.is_temporal(c.arg):
+                live.append(self.formula(c.arg, env))  # G c: c in every state, no monitor needed
+                continue
             dfa = m.dfa
             if dfa.n_states == 1:  # unsatisfiable: dead from the start
                 live.append(FALSE)
