@@ -80,3 +80,37 @@ def test_both_verdicts_occur(tmp_path):
     for seed in range(6):
         seen |= set(verdicts(random_model(tmp_path, seed), find_engine("nusmv"), as_invariant=False).values())
     assert seen == {"holds", "violated"}
+
+
+COUNTER = """model counter
+const MAX = 5
+blackboard { n: 0..MAX = 0 }
+action inc { n := min(n + 1, MAX); return success }
+tree inc
+spec below = ltl (n < 3) W (n == 4)
+spec jump = ltl G (n < MAX -> X n == MAX)
+"""
+
+
+@pytest.mark.parametrize("engine", ["nusmv", "abc"])
+def test_counterexample_ends_at_the_bad_prefix_and_a_shorter_one_is_refused(engine, tmp_path):
+    """`(n < 3) W (n == 4)` on a counter from 0: the bad prefix is complete when n
+    reaches 3 (3 ticks, then the final state n = 3, where the spec is read). The
+    same path one tick shorter is a good run so far: the confirmation refuses it."""
+    from dataclasses import replace
+
+    from btm_verify.errors import InternalError
+    from btm_verify.traces.confirm import confirm
+
+    path = tmp_path / "counter.bt"
+    path.write_text(COUNTER)
+    res = api.check(api.load(path), engine=find_engine(engine), timeout=60)
+    assert res.fault is None, res.fault
+    got = {r.result.name: r for r in res.reports}
+    below = got["below"].trace
+    assert got["below"].result.verdict == "violated" and below.confirmed
+    assert len(below.ticks) == 3 and below.final_state == {"n": 3} and below.loop_start is None
+    assert got["jump"].result.verdict == "violated" and len(got["jump"].trace.ticks) == 1  # n = 1 after tick 0
+    shorter = replace(below, ticks=below.ticks[:-1], final_state=below.ticks[-1].state, confirmed=None)
+    with pytest.raises(InternalError, match="not a bad prefix"):
+        confirm(res.lowered.model, res.lowered.monitors, shorter)
