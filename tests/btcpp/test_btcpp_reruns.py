@@ -161,3 +161,44 @@ def test_root_retries_used_means_failed_with_the_retries_used_up(tmp_path):
         seen[want] += r.statuses[rn.id] == "failure"
         loops += sum(nid == main for nid, _ in kids) == 3
     assert seen[True] and seen[False] and loops  # both kinds of failure, and ticks with main run 3 times
+
+
+def _writers_model(retries: int, nested: bool) -> str:
+    """A RecoveryNode whose main and recovery both write x (main counts its
+    runs in n), every leaf's status free."""
+    rec = "Sequence Rs { Rec; Rec2 }" if nested else "Rec"
+    return f"""
+model rn_writers
+blackboard {{ x: 0..3 = 0; ms: Status = success; rs: Status = success; r2: Status = success;
+             n: 0..4 = 0 }}
+action Main {{ x := 1; n := min(n + 1, 4); ms := any {{success, failure, running}}; return ms }}
+action Rec {{ x := 2; rs := any {{success, failure, running}}; return rs }}
+action Rec2 {{ x := 3; r2 := any {{success, failure}}; return r2 }}
+tree RecoveryNode(number_of_retries: {retries}) Root {{ Main; {rec} }}
+spec success_means_main_wrote_last = invariant success(Root) -> after(x) == 1
+spec failure_ends_with_main_or_recovery = invariant failure(Root) -> ((after(x) == 1) != failure({"Rs" if nested else "Rec"}))
+spec after_rec_is_its_write = invariant active(Rec) -> after(x, Rec) == 2
+spec main_runs_at_most_n_plus_1 = invariant after(n) <= n + {retries + 1}
+spec main_runs_n_plus_1_times = invariant not (n == 0 and after(n) == {retries + 1})
+spec recovery_last_and_running = invariant not (running(Root) and after(x) != 1)
+spec after_main_its_last_run = invariant active(Main) -> after(x, Main) == 1
+"""
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", ["nusmv", "abc"])
+@pytest.mark.parametrize("retries,nested", [(1, False), (2, False), (3, False), (2, True)])
+def test_recovery_writers_agree_with_the_interpreter(engine, retries, nested):
+    """Lowering (RecoveryNode `apart`: the recovery's runs numbered by their
+    place in the tick) vs the interpreter's exhaustive search, on every spec:
+    the same verdicts, every counterexample confirmed."""
+    model = loads(_writers_model(retries, nested), "w.bt")
+    res = api.check(model, engine=find_engine(engine))
+    assert res.fault is None, res.fault
+    interp = Interpreter(model, {})
+    want = {name: "holds" if check_invariant(interp, s.expr) is None else "violated"
+            for name, s in model.specs.items()}
+    assert {r.result.name: r.result.verdict for r in res.reports} == want
+    assert all(r.trace.confirmed for r in res.reports if r.trace is not None)
+    assert want["main_runs_n_plus_1_times"] == "violated" and want["recovery_last_and_running"] == "violated"
+    assert want["success_means_main_wrote_last"] == want["after_main_its_last_run"] == "holds"
