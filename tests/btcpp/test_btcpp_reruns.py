@@ -202,3 +202,18 @@ def test_recovery_writers_agree_with_the_interpreter(engine, retries, nested):
     assert all(r.trace.confirmed for r in res.reports if r.trace is not None)
     assert want["main_runs_n_plus_1_times"] == "violated" and want["recovery_last_and_running"] == "violated"
     assert want["success_means_main_wrote_last"] == want["after_main_its_last_run"] == "holds"
+
+
+def test_trace_shows_a_resumed_recovery_first():
+    """Main and recovery write different variables (not `apart`: runs numbered
+    by occurrence): the trace still lists tick 1 in BT.CPP's order, the running
+    recovery resumed before main (interp/btcpp.tick_runs with the tick's runs)."""
+    text = WRITE_ORDER.replace("action Rec { x := 2;", "action Rec { y := 2;").replace(
+        "blackboard { x: 0..3 = 0 }", "blackboard { x: 0..3 = 0; y: 0..3 = 0 }") + \
+        "spec tick_1_succeeds = invariant not (t == 1 and success(Root))\n"
+    model = loads(text, "r.bt")
+    res = api.check(model, specs=["tick_1_succeeds"], engine=find_engine("nusmv"))
+    (r,) = res.reports
+    assert r.result.verdict == "violated" and r.trace.confirmed
+    assert [x.id for x in r.trace.ticks[0].nodes] == ["Root", "Main", "Rec"]
+    assert [x.id for x in r.trace.ticks[1].nodes] == ["Root", "Rec", "Main"]

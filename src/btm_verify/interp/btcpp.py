@@ -92,11 +92,26 @@ def position(n: m.BtNode, i: int, k: int) -> tuple:
     return (k, -1) if i == 1 and apart(n) else (k, i)
 
 
-def tick_runs(n, count: int) -> list[tuple]:
-    """[(k, i)] of n's `count` children (n any node), every run, in tick order."""
+def tick_runs(n, count: int, ran=None) -> list[tuple]:
+    """[(k, i)] of n's `count` children (n any node), every run, in tick order.
+    `ran(i, k)`: the status run k of child i returned in one tick (None: no
+    such run); with it, the order is that tick's, also for a RecoveryNode
+    numbered by occurrence (not `apart`) whose tick resumed its recovery."""
     if not isinstance(n, m.BtNode):
         return [(1, i) for i in range(count)]
-    return sorted(((k, i) for i in range(count) for k in run_slots(n, i)), key=lambda x: position(n, x[1], x[0]))
+    key = (lambda x: (x[0], -x[1])) if ran is not None and _resumed(n, ran) else (lambda x: position(n, x[1], x[0]))
+    return sorted(((k, i) for i in range(count) for k in run_slots(n, i)), key=key)
+
+
+def _resumed(n: m.BtNode, ran) -> bool:
+    """A RecoveryNode (not `apart`) whose tick began with its running recovery:
+    more recovery runs than main runs, or as many and the recovery's last one
+    succeeded (after a success main always runs again; from main first, as
+    many runs end with the recovery's failure, running or skip)."""
+    if n.bt != "RecoveryNode" or apart(n):
+        return False
+    mains, recs = ([ran(i, k) for k in run_slots(n, i) if ran(i, k) is not None] for i in (0, 1))
+    return len(recs) > len(mains) or (bool(recs) and len(recs) == len(mains) and recs[-1] == S)
 
 
 def step_slots(n: m.BtNode, steps) -> tuple:

@@ -86,7 +86,11 @@ def _nodes(model, st: _State) -> list[NodeRun]:
             return
         out.append(NodeRun(node.id, node.name, node.kind, depth, st.status.get((node.id, run)), run))
         kids = children(node)
-        for k, i in tick_runs(node, len(kids)):
+
+        def ran(i, k):
+            key = (kids[i].id, run + (run_name(node, k) if k > 1 else ""))
+            return st.status.get(key) if st.active.get(key, False) else None
+        for k, i in tick_runs(node, len(kids), ran):
             visit(kids[i], depth + 1, run + (run_name(node, k) if k > 1 else ""))
 
     visit(model.root, 0, "")
