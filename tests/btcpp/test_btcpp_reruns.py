@@ -217,3 +217,36 @@ def test_trace_shows_a_resumed_recovery_first():
     assert r.result.verdict == "violated" and r.trace.confirmed
     assert [x.id for x in r.trace.ticks[0].nodes] == ["Root", "Main", "Rec"]
     assert [x.id for x in r.trace.ticks[1].nodes] == ["Root", "Rec", "Main"]
+
+
+HAZARD = """
+model hazard
+environment { t: 0..3 = 0 }
+blackboard { x: 0..3 = 0 }
+action Main { x := 1; return if t == 0 then failure else success }
+action Rec { return if t == 0 then running else success }
+update { t := min(t + 1, 3) }
+tree RecoveryNode(number_of_retries: 2) Root { Main; Rec }
+spec s = invariant after(x, Rec) == 1
+"""
+
+
+def test_after_of_a_resumable_recovery_over_mains_write_is_a_located_error(tmp_path):
+    """after(x, Rec) with x written by main, under a RecoveryNode numbered by
+    occurrence whose recovery can be resumed: the lowering would order that
+    stage wrongly in a resumed tick, so it refuses, one located line, exit 2.
+    A recovery that never returns running is fine (no tick resumes it)."""
+    import subprocess
+    import sys
+    bad = tmp_path / "hazard.bt"
+    bad.write_text(HAZARD)
+    p = subprocess.run([sys.executable, "-m", "btm_verify.cli", "check", str(bad), "--engine", "nusmv"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2, p.stderr
+    (line,) = p.stderr.strip().splitlines()
+    assert line.startswith(f"{bad}:9:26: error: after(x, Rec): x is written by Main"), line
+    ok = tmp_path / "fine.bt"
+    ok.write_text(HAZARD.replace("then running else success", "then success else success"))
+    p = subprocess.run([sys.executable, "-m", "btm_verify.cli", "check", str(ok), "--engine", "nusmv", "-q"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
