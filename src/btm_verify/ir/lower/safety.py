@@ -8,13 +8,14 @@ and the tick's node statuses). ``next(q) = succ``. The invariant is
 "no ``succ`` is dead": at trace state i it covers ticks 0..i, so a
 counterexample is the finite path up to the tick that completes a bad prefix.
 A conjunct ``G c`` with c free of temporal operators needs no monitor: it is c.
-The monitor symbols have no provenance: traces show the model, not them.
+The monitor symbols have provenance kind 'aux': traces show the model, not them.
 """
 from __future__ import annotations
 
 from ...ltl import formula as L
 from ...monitors.safety import SafetyMonitor
 from ..names import sanitize
+from ..provenance import Provenance
 from ..ts import BOOL, FALSE, Case, Const, IntT, Ref, and_, eq, not_, or_
 
 
@@ -40,14 +41,15 @@ class SafetySpecs:
             atoms = {}
             for p, payload in m.payloads.items():
                 x = self.expr(payload, env, spec=True)
-                atoms[p] = x if isinstance(x, (Ref, Const)) else Ref(self.define(f"{sanitize(name)}_{p}_{k}", x, BOOL))
+                atoms[p] = x if isinstance(x, (Ref, Const)) else Ref(self.define(
+                    f"{sanitize(name)}_{p}_{k}", x, BOOL, Provenance("aux", detail=f"spec {name} monitor {k} atom {p}")))
             qt = IntT(0, dfa.n_states - 1)
-            sv = self.state_var(f"{sanitize(name)}_q{k}", qt, (dfa.initial,), None,
+            sv = self.state_var(f"{sanitize(name)}_q{k}", qt, (dfa.initial,),
+                                Provenance("aux", detail=f"spec {name} monitor {k} state"),
                                 comment=f"spec {name}: state of the monitor of conjunct {k} before the tick")
-            # a StateVar made by state_var gets provenance only when given one: none here
-            self.prov.pop(sv.name, None)
             self.safety_vars.append(sv.name)
             succ = self.define(f"{sanitize(name)}_succ{k}", _successor(dfa, Ref(sv.name), atoms), qt,
+                               Provenance("aux", detail=f"spec {name} monitor {k} successor"),
                                comment=f"spec {name}: monitor {k} after reading this tick")
             sv.next = Ref(succ)
             live.append(not_(eq(Ref(succ), Const(m.dead))))
@@ -71,7 +73,9 @@ def _successor(dfa, q: Ref, atoms: dict):
         items = sorted(by_dst.items(), key=lambda kv: (kv[0] == src, kv[0]))
         for j, (d, g) in enumerate(items):
             if j < len(items) - 1:
-                arms.append((and_(eq(q, Const(src)), guard(tuple(g))), Const(d)))
+                cond = and_(eq(q, Const(src)), guard(tuple(g)))
+                if cond != FALSE:  # an atom that is a constant can fold a guard away
+                    arms.append((cond, Const(d)))
             elif d != src:
                 arms.append((eq(q, Const(src)), Const(d)))
     return Case(tuple(arms), q) if arms else q
