@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
-"""Nav2 benchmark (issue 14): specs/nav2.spec on Nav2's shipped trees, NuSMV.
+"""Nav2 benchmark (issue 14): specs/nav2.spec on Nav2's shipped trees, ABC or NuSMV.
 
-    python scripts/bench_nav2.py                        # every tree of tests/fixtures/nav2_bts
+    python scripts/bench_nav2.py                        # every tree of tests/fixtures/nav2_bts, ABC
     python scripts/bench_nav2.py --only recovery        # trees whose name contains "recovery"
-    python scripts/bench_nav2.py --order groups --timeout 120 --no-round-trip   # the old VAR order
-    python scripts/bench_nav2.py --abc                  # also the invariants on ABC (pdr)
-    python scripts/bench_nav2.py --engine abc --specs FILE   # every spec on ABC (invariants, LTL safety)
+    python scripts/bench_nav2.py --engine nusmv --timeout 300   # NuSMV (BDD): the recovery trees time out
+    python scripts/bench_nav2.py --engine nusmv --order groups --timeout 120 --no-round-trip   # the old VAR order
+    python scripts/bench_nav2.py --engine nusmv --abc   # NuSMV, and the invariants on ABC too
 
 Each tree runs in a fresh process: import (with specs/nav2_leaves.bt), lower,
-check every spec of specs/nav2.spec (or --specs) on NuSMV (BDD; --engine abc:
-on ABC), then (unless
+check every spec of specs/nav2.spec (or --specs) on ABC (every spec of the
+library is an invariant) or NuSMV (`--engine nusmv`: with RecoveryNode's
+exact same-tick loop NuSMV does not build the four recovery trees' BDDs in
+300 s; a spec without a verdict is reported as "fault"), then (unless
 --no-round-trip) export, import the export and check it again; the verdicts
 of the two must agree. `--order subtree` (default) is the lowering's VAR
 order by subtree (ir/lower/order.py), `--order groups` the three groups of
@@ -18,7 +20,7 @@ verdicts, the CPU seconds of the process and of every engine it waited for
 (getrusage of the children, so other jobs on a shared machine count less
 than in the wall time, which is reported too) and the load average before
 and after. Writes bench_results/nav2.csv (bench_results/nav2_<order>.csv
-with --order groups, nav2_abc.csv with --engine abc).
+with --order groups, nav2_nusmv.csv with --engine nusmv).
 """
 from __future__ import annotations
 
@@ -102,7 +104,7 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=600, help="seconds per spec (default 600)")
     ap.add_argument("--no-round-trip", action="store_true", help="skip the export + re-import check")
     ap.add_argument("--abc", action="store_true", help="also check the invariant specs on ABC")
-    ap.add_argument("--engine", default="nusmv", choices=("nusmv", "abc"), help="the engine of the main check")
+    ap.add_argument("--engine", default="abc", choices=("abc", "nusmv"), help="the engine of the main check")
     ap.add_argument("--specs", default=str(ROOT / "specs" / "nav2.spec"), help="the spec file (default specs/nav2.spec)")
     args = ap.parse_args()
     trees = sorted(p for p in TREES.glob("*.xml") if not args.only or any(s in p.stem for s in args.only))
@@ -115,7 +117,7 @@ def main() -> None:
         cells = [f"{r['verdicts'].get(s, '-')} {r['seconds'].get(s, 0):.1f}s" for s in SPECS]
         print(f"{r['tree']:60} " + " ".join(f"{c:>22}" for c in cells)
               + f" {r['cpu']:7.1f} {r['wall']:7.1f} {r['load_before']:4.1f}-{r['load_after']:<4.1f}", flush=True)
-    tag = "".join(f"_{x}" for x in (args.order if args.order != "subtree" else "", args.engine if args.engine != "nusmv" else "") if x)
+    tag = "".join(f"_{x}" for x in (args.order if args.order != "subtree" else "", args.engine if args.engine != "abc" else "") if x)
     out = ROOT / "bench_results" / f"nav2{tag}.csv"
     out.parent.mkdir(exist_ok=True)
     with out.open("w", newline="") as f:
