@@ -18,9 +18,11 @@ Conventions (the interpreter's, see interpreter.py):
   rule if it completes at once with work left), and RecoveryNode after a
   recovery that succeeds (main again, and so on while retry_count_ <
   number_of_retries: main up to N+1 runs, the recovery up to N, see max_runs).
-  `rerun` ticks the k-th run (k >= 2) of a child as run "@<node>.<k>": its
-  leaves' choices are named `<choice>@<node>.<k>` (`run_suffixes`), and it
-  starts from the memory its last run left (halted as BT.CPP halts).
+  `rerun` ticks run k >= 2 of a child as run "@<node>.<k>" (k: the k-th
+  run, or for an `apart` RecoveryNode's recovery its place after main's
+  runs, `run_slots`): its leaves' choices are named `<choice>@<node>.<k>`
+  (`run_suffixes`), and it starts from the memory its last run left
+  (halted as BT.CPP halts).
 * Time, goals and paths are choices: `<id>.open` (gates), `<id>.elapsed`
   (Delay), `<id>.fired` (Timeout), each False/True per tick.
 """
