@@ -144,7 +144,7 @@ class ABC(Engine):
             m = self.resolve_method(method, prop.kind)
             if not problem.supports(prop.name):
                 raise EngineError(f"ABC cannot check {prop.kind} property {prop.name} "
-                                  f"(invariants and G F p only)", partial=results,
+                                  f"(invariants, G F p and syntactically safe LTL only)", partial=results,
                                   hint="use --engine nusmv for this spec")
             try:
                 r = self.check_one(problem, prop, m, self.effective_bound(m, bound), limit, memory_limit)
