@@ -19,6 +19,7 @@ from btm_verify.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 MEMORY = ROOT / "models" / "examples" / "memory.bt"
+ONE_SHOT = ROOT / "models" / "examples" / "one_shot.bt"
 SHOTS = ROOT / "bench_results" / "report_screenshots"
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
 
@@ -176,7 +177,8 @@ def test_lasso_loop_is_marked_wraps_and_plays(browser, tmp_path):
     from selenium.webdriver.common.keys import Keys
     from selenium.webdriver.support.ui import WebDriverWait
 
-    html, report = check_report(tmp_path, MEMORY, "--spec", "no_memory")
+    # G F p (not a safety spec: a safe one such as memory.bt's no_memory is a finite path)
+    html, report = check_report(tmp_path, ONE_SHOT, "--spec", "work_forever")
     trace = report["results"][0]["trace"]
     loop, n = trace["loop_start"], len(trace["ticks"])
     assert loop is not None
@@ -196,7 +198,7 @@ def test_lasso_loop_is_marked_wraps_and_plays(browser, tmp_path):
     WebDriverWait(browser, 5, poll_frequency=0.05).until(
         lambda d: seen.add(page_state(d)["step"]) or len(seen) >= min(2, n - loop))
     assert seen <= set(range(loop, n))  # playing the loop stays in the loop
-    screenshot(browser, "memory_no_memory_lasso")
+    screenshot(browser, "one_shot_work_forever_lasso")
 
 
 def test_replay_html_without_the_model_rebuilds_the_tree(browser, tmp_path):

@@ -12,6 +12,7 @@ from btm_verify.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 MEMORY = ROOT / "models" / "examples" / "memory.bt"
+ONE_SHOT = ROOT / "models" / "examples" / "one_shot.bt"
 DRONE = ROOT / "models" / "drone_10x10.bt"
 SLOW = ROOT / "tests" / "fixtures" / "timeouts" / "slow_spec.bt"
 
@@ -24,7 +25,8 @@ def cases(path: Path) -> dict:
 
 def test_one_case_per_spec_violation_is_a_failure_with_the_text_trace(tmp_path):
     out, js = tmp_path / "results.xml", tmp_path / "r.json"
-    assert main(["check", str(MEMORY), "-q", "--junit", str(out), "--json", str(js)]) == 1
+    # one violated spec, G F p: a lasso (memory.bt's safe no_memory would be a finite path)
+    assert main(["check", str(ONE_SHOT), "-q", "--junit", str(out), "--json", str(js)]) == 1
     ET.parse(out)  # well-formed XML
     report = json.loads(js.read_text())
     suite, by_name = cases(out)
