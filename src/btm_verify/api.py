@@ -236,7 +236,7 @@ def _report(lowered, spec, res, assumes: tuple = (), proved: bool = False) -> Sp
     from .traces.build import tick_trace
     from .traces.confirm import confirm
 
-    how = f"{res.method}, as {res.kind.upper()}" if res.kind != spec.kind else res.method
+    how = f"{res.method}, as {res.kind.upper() if res.kind != 'invariant' else res.kind}" if res.kind != spec.kind else res.method
     res = replace(res, name=spec.name, kind="lemma" if spec.lemma else spec.kind, method=how)
     trace = None
     if res.verdict == "violated" and res.trace is not None:

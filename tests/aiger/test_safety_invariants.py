@@ -60,7 +60,7 @@ def verdicts(model, engine, as_invariant: bool) -> dict:
         if r.result.verdict == "violated":
             assert r.trace is not None and r.trace.confirmed, r.result.name
             if as_invariant:  # the finite path to the bad prefix's last tick
-                assert r.trace.loop_start is None and "as INVARIANT" in r.result.method
+                assert r.trace.loop_start is None and "as invariant" in r.result.method
     return {r.result.name: r.result.verdict for r in res.reports}
 
 
