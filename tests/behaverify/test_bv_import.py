@@ -43,10 +43,11 @@ def nusmv() -> str:
     return str(find_engine("nusmv").path)
 
 
-def behaverify_verdicts(exe, tree: Path, work: Path, invariants_only: bool = False) -> list:
+def behaverify_verdicts(exe, tree: Path, work: Path, invariants_only: bool = False, only=None) -> list:
     """[(kind, 'holds'|'violated')] per spec of `tree`, in file order, from BehaVerify's .smv on NuSMV
-    (only the INVARSPECs with `invariants_only`). Each spec is named spec_k and checked by name, one
-    command per spec in file order (NuSMV answers a plain check_ctlspec in an order of its own)."""
+    (only the INVARSPECs with `invariants_only`; only the k-th specs for k in `only`). Each spec is
+    named spec_k and checked by name, one command per spec in file order (NuSMV answers a plain
+    check_ctlspec in an order of its own)."""
     r = subprocess.run([str(exe), "nuxmv", str(tree), str(work), "--generate", "--overwrite"],
                        capture_output=True, text=True)
     raw = work / "nuxmv" / (tree.stem + ".smv")
@@ -55,7 +56,8 @@ def behaverify_verdicts(exe, tree: Path, work: Path, invariants_only: bool = Fal
     text, kinds = compare.name_specs(text)
     smv = work / "bv.smv"
     smv.write_text(text)
-    wanted = [k for k, kind in enumerate(kinds, 1) if kind == "invariant" or not invariants_only]
+    wanted = [k for k, kind in enumerate(kinds, 1)
+              if (kind == "invariant" or not invariants_only) and (only is None or k in only)]
     script = work / "cmds"
     script.write_text("set on_failure_script_quits 1\ngo\n" + "".join(
         f"{compare.COMMAND[kinds[k - 1]]} -P spec_{k}\n" for k in wanted) + "quit\n")
@@ -88,6 +90,23 @@ def test_fixture_verdicts_equal_behaverify(behaverify, tree, tmp_path):
     ours = our_verdicts(tree, tmp_path)
     theirs = behaverify_verdicts(behaverify, tree, tmp_path)
     assert ours == theirs
+    assert {v for _k, v in ours} == {"holds", "violated"}  # both verdicts occur: the comparison can fail
+
+
+# The VMCAI 2024 BlueROV (74 nodes, 19 specs) as a BehaVerify 1.0.0 .tree of our own, rebuilt from the
+# facts of BehaVerify's blueROV_mod.smv (docs/migrating-from-behaverify.md, "BlueROV"). In a directory of
+# its own so that test_fixture_verdicts_equal_behaverify (every spec) does not take it: BehaVerify's .smv
+# gives spec 19 no verdict in 600 s, and specs 17-18 (AG EF, AG EX) take it about 8 s CPU each.
+BLUEROV = FIXTURES / "bluerov" / "blueROV.tree"
+BLUEROV_SPECS = range(1, 17)  # 12 invariants that hold, one that is violated, AG AX, the LTL G
+
+
+@pytest.mark.timeout(240)
+def test_bluerov_verdicts_equal_behaverify(behaverify, tmp_path):
+    ours = our_verdicts(BLUEROV, tmp_path, [f"spec_{k}" for k in BLUEROV_SPECS])
+    theirs = behaverify_verdicts(behaverify, BLUEROV, tmp_path, only=set(BLUEROV_SPECS))
+    assert ours == theirs
+    assert [k for k, _v in ours].count("invariant") == 14 and {"ctl", "ltl"} <= {k for k, _v in ours}
     assert {v for _k, v in ours} == {"holds", "violated"}  # both verdicts occur: the comparison can fail
 
 

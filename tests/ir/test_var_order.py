@@ -63,7 +63,8 @@ def test_the_old_order_is_state_with_choices_beside_then_pinned():
     _, low = _lowered(NAV2, False)
     assert low.ts.var_blocks == []
     heads = re.findall(r"^VAR -- (.*)$", low.smv, re.M)
-    assert heads == ["state: what persists from one tick to the next; each choice after the variable it writes",
+    assert heads == ["state: what persists from one tick to the next; in the order the tick first reads them, "
+                     "each choice after the variable it writes",
                      "shared sub-expressions, pinned by INVAR below"]
     decl = _declared(low.smv)
     for c in low.ts.choices:

@@ -297,6 +297,20 @@ def refs(e: Expr) -> set:
     return out
 
 
+class _InOrder(dict):
+    """An insertion-ordered set (`add`), for `ordered_refs`."""
+
+    def add(self, k):
+        self.setdefault(k, None)
+
+
+def ordered_refs(e: Expr) -> list:
+    """`refs(e)` in the order the symbols first occur in `e` (left to right, condition first)."""
+    out = _InOrder()
+    _refs(e, out, set())
+    return list(out)
+
+
 def _refs(e, out, seen):
     """Add e's symbols to out; `seen`: ids of the compound nodes already walked
     (a sub-expression shared by several parents is walked once)."""

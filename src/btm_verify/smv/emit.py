@@ -21,7 +21,7 @@ from .fold import choice_set, fold_choices
 from .order import variable_order
 from ..ir.ts import (
     BoolT, Case, ChoiceVar, Const, EnumT, Expr, IntT, Ite, Member, Op, Ref, Temporal, TransitionSystem, eq,
-    infer, or_,
+    infer, or_, ordered_refs,
 )
 
 _BINOPS = {
@@ -213,7 +213,8 @@ def _var_blocks(ts: TransitionSystem, removed, stages=()) -> list[dict]:
     variables, choices and pinned sub-expressions of no block in
     `ts.var_blocks`, as three groups, then ts.var_blocks (ir/lower/order.py).
     When NuSMV gets no order file either (smv/order.py: no comparisons between
-    state variables) each choice comes right after the variable it writes."""
+    state variables) the state variables come in the order the tick first reads
+    them, each choice right after the variable it writes (`_beside_writes`)."""
     ctypes = {c.name: c for c in ts.choices}
     choices = [c for c in ts.choices if c.name not in removed]
     choices += [ChoiceVar(s.stage, ctypes[s.choice].type, f"stage = {ctypes[s.choice].comment or s.choice} "
@@ -223,7 +224,8 @@ def _var_blocks(ts: TransitionSystem, removed, stages=()) -> list[dict]:
     placed = {n for _, names in ts.var_blocks for n in names}
     if not ts.var_blocks and choices and variable_order(ts) is None:
         groups = (_beside_writes(ts, choices), [], ts.aux_vars)
-        heads = (_GROUPS[0] + "; each choice after the variable it writes", *_GROUPS[1:])
+        heads = (_GROUPS[0] + "; in the order the tick first reads them, each choice after the variable it writes",
+                 *_GROUPS[1:])
         return [b for b in ({"comment": h, "vars": [decl[v.name] for v in g]} for h, g in zip(heads, groups))
                 if b["vars"]]
     out = [{"comment": h, "vars": [decl[v.name] for v in g if v.name not in placed]} for h, g in zip(_GROUPS, groups)]
@@ -232,20 +234,38 @@ def _var_blocks(ts: TransitionSystem, removed, stages=()) -> list[dict]:
 
 
 def _beside_writes(ts: TransitionSystem, choices) -> list:
-    """The state variables in order, each followed by the choices that write it (its next value
-    depends on them: the transition relation stays local in the BDD, as in BehaVerify's .smv where a
-    choice's stage VAR is declared next to the variable). Measured on the VMCAI BlueROV's `AG AX`:
-    4.5 s CPU against 45 s with the choices in a group of their own (docs/migrating-from-behaverify.md)."""
+    """The state variables in the order the tick first reads them (`_first_reads`), each followed
+    by the choices that write it (its next value depends on them: the transition relation stays
+    local in the BDD, as in BehaVerify's .smv where a choice's stage VAR is declared next to the
+    variable). Measured on the VMCAI BlueROV (docs/migrating-from-behaverify.md): choices beside
+    their variable, `AG AX` 4.5 s CPU against 45 s with the choices in a group of their own; the
+    first-read order, its reachable states 0.03 s CPU against 2.3 s in declaration order."""
     after: dict = {}
     rest = []
     for c in choices:
         var = getattr(ts.provenance.get(c.name), "var", None)
         (after.setdefault(var, []) if var is not None else rest).append(c)
     out = []
-    for v in ts.state_vars:
+    for v in _first_reads(ts):
         out.append(v)
         out += after.pop(v.name, [])
     return out + [c for cs in after.values() for c in cs] + rest
+
+
+def _first_reads(ts: TransitionSystem) -> list:
+    """The state variables in the order the tick's defines (written in tick order) first read them,
+    a choice's read counting for the variable it writes; then the rest in declaration order.
+    Variables read together in one step of the tick end up near each other in NuSMV's BDD order
+    (its declaration order when it gets no order file)."""
+    state = {v.name: v for v in ts.state_vars}
+    writes = {c.name: getattr(ts.provenance.get(c.name), "var", None) for c in ts.choices}
+    seen: dict = {}
+    for d in ts.defines:
+        for n in ordered_refs(d.expr):
+            n = writes.get(n) or n
+            if n in state:
+                seen.setdefault(n, None)
+    return [state[n] for n in seen] + [v for v in ts.state_vars if v.name not in seen]
 
 
 def _init_str(init) -> str:
