@@ -40,6 +40,28 @@ class StepModule:
     verdict_of: object  # state params' Refs -> verdict expression
 
 
+def dfa_successor(dfa: DfaMonitor, q, guard):
+    """The successor of the DFA state `q` (an IR expression) as one case expression;
+    `guard(g)` is the IR condition of a DNF guard g on the current letter."""
+    arms = []
+    for src in range(dfa.n_states):
+        by_dst: dict = {}
+        for s_, g, d in dfa.delta:
+            if s_ == src:
+                by_dst.setdefault(d, []).extend(g)
+        # the guards of one source partition the letters: the last group needs no guard;
+        # a self-loop group goes last and needs no arm (the default is `q`)
+        items = sorted(by_dst.items(), key=lambda kv: (kv[0] == src, kv[0]))
+        for j, (d, g) in enumerate(items):
+            if j < len(items) - 1:
+                cond = and_(eq(q, Const(src)), guard(tuple(g)))
+                if cond != FALSE:  # a guard over constant atoms can fold away
+                    arms.append((cond, Const(d)))
+            elif d != src:
+                arms.append((eq(q, Const(src)), Const(d)))
+    return Case(tuple(arms), q) if arms else q
+
+
 class Monitors:
     """Mixin of the lowering (needs `Symbols`, `Expressions`)."""
 
@@ -81,21 +103,7 @@ class Monitors:
         V = self._verdict_consts()
         qt = IntT(0, mon.n_states - 1)
         qp = local.fresh("q")
-        succ_arms = []
-        for src in range(mon.n_states):
-            by_dst: dict = {}
-            for s_, g, d in mon.delta:
-                if s_ == src:
-                    by_dst.setdefault(d, []).extend(g)
-            # the guards of one source partition the letters: the last group needs no guard;
-            # a self-loop group goes last and needs no arm (the default is `q`)
-            items = sorted(by_dst.items(), key=lambda kv: (kv[0] == src, kv[0]))
-            for j, (d, g) in enumerate(items):
-                if j < len(items) - 1:
-                    succ_arms.append((and_(eq(Ref(qp), Const(src)), guard(tuple(g))), Const(d)))
-                elif d != src:
-                    succ_arms.append((eq(Ref(qp), Const(src)), Const(d)))
-        succ = Case(tuple(succ_arms), Ref(qp)) if succ_arms else Ref(qp)
+        succ = dfa_successor(mon, Ref(qp), guard)
 
         def verdict_of(refs):
             arms = []

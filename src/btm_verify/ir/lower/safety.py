@@ -16,7 +16,8 @@ from ...ltl import formula as L
 from ...monitors.safety import SafetyMonitor
 from ..names import sanitize
 from ..provenance import Provenance
-from ..ts import BOOL, FALSE, Case, Const, IntT, Ref, and_, eq, not_, or_
+from ..ts import BOOL, FALSE, Const, IntT, Ref, and_, eq, not_, or_
+from .monitors import dfa_successor
 
 
 class SafetySpecs:
@@ -62,20 +63,4 @@ def _successor(dfa, q: Ref, atoms: dict):
     def guard(g):
         return or_(*[and_(*[atoms[a] if pol else not_(atoms[a]) for a, pol in sorted(cube)]) for cube in g])
 
-    arms = []
-    for src in range(dfa.n_states):
-        by_dst: dict = {}
-        for s, g, d in dfa.delta:
-            if s == src:
-                by_dst.setdefault(d, []).extend(g)
-        # one source's guards partition the letters: the last group needs no guard, a
-        # self-loop group goes last and needs no arm (the default is q)
-        items = sorted(by_dst.items(), key=lambda kv: (kv[0] == src, kv[0]))
-        for j, (d, g) in enumerate(items):
-            if j < len(items) - 1:
-                cond = and_(eq(q, Const(src)), guard(tuple(g)))
-                if cond != FALSE:  # an atom that is a constant can fold a guard away
-                    arms.append((cond, Const(d)))
-            elif d != src:
-                arms.append((eq(q, Const(src)), Const(d)))
-    return Case(tuple(arms), q) if arms else q
+    return dfa_successor(dfa, q, guard)
