@@ -151,3 +151,34 @@ def test_stage_bits_follow_their_variable_least_significant_bits_aligned():
         "x.3", "g.3", "s.3", "x.2", "g.2", "s.2", "x.1", "g.1", "s.1", "x.0", "g.0", "s.0"]
     assert _with_stages(group, {"g": [["s.1", "s.0"]]})[-5:] == ["g.1", "s.1", "x.0", "g.0", "s.0"]
     assert _with_stages(["g.0"], {"g": [["s.1", "s.0"]]}) == ["s.1", "g.0", "s.0"]
+
+
+FIRST_READ = """
+model first_read
+blackboard {
+  c: bool = false
+  b: bool = false
+  a: bool = false
+}
+action second { b := any {true, false}; return if b then success else failure }
+action first { c := a; return success }
+action third { a := not c; return success }
+tree sequence { first; second; third }
+spec some = invariant not (a and b and c)
+"""
+
+
+def test_without_an_order_file_vars_are_declared_in_first_read_order(tmp_path):
+    """No comparisons, so no order file (smv/order.py) and NuSMV's BDD order is the declaration
+    order: state VARs in the order the tick first reads them (`first` reads a, `second`'s choice
+    counts for b, its variable, and comes right after it; c, overwritten before any read, follows
+    in declaration order), not the blackboard's order c, b, a."""
+    m = tmp_path / "first_read.bt"
+    m.write_text(FIRST_READ)
+    low = api.lower(api.load(m))
+    assert variable_order(low.ts) is None and not low.ts.var_blocks
+    decl = [ln.split(":")[0].strip() for ln in low.smv.split("DEFINE")[0].splitlines()
+            if ln.startswith("  ") and " : " in ln]
+    choice = [n for n in decl if n.startswith("ch_")]
+    assert len(choice) == 1, decl
+    assert decl == ["a", "b", choice[0], "c"], decl
