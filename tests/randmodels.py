@@ -37,7 +37,7 @@ from btm_verify.dsl import model as m
 from btm_verify.dsl.btcpp_kinds import KINDS as BT_KINDS
 from btm_verify.interp.btcpp import default as bt_default, domain as _bt_domain
 from btm_verify.ltl.buchi import Buchi
-from btm_verify.ltl.formula import Atom, BinOp, Not, UnOp
+from btm_verify.ltl.formula import Atom, BinOp, UnOp
 from btm_verify.ltl.guards import TRUE_GUARD
 from btm_verify.monitors.base import DfaMonitor, SubsetMonitor
 

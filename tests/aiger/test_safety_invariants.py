@@ -16,7 +16,7 @@ from test_safety import random_safe  # noqa: E402
 from btm_verify import api  # noqa: E402
 from btm_verify.engines.discovery import find_engine  # noqa: E402
 from btm_verify.ir.lower import LowerOptions  # noqa: E402
-from btm_verify.ltl.formula import Atom, BinOp, Const, Not, UnOp  # noqa: E402
+from btm_verify.ltl.formula import Atom, Const, Not, UnOp  # noqa: E402
 from btm_verify.pipeline import MonitorOptions, lower_model  # noqa: E402
 
 CONDITIONS = {"p0": "a", "p1": "b", "p2": "c == 2"}
