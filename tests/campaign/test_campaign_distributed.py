@@ -125,7 +125,13 @@ def start_campaign(plan: Path, address: str, report: Path) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "btm_verify.cli", "matrix", str(plan), "--scheduler", address,
                              "--no-cache", "--json", str(report)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_sigint_default)
+
+
+def _sigint_default():
+    """A Ctrl-C reaches the client even when the suite runs as a shell's background job
+    (which starts with SIGINT ignored, and the client keeps an ignored signal ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def test_ctrl_c_cancels_and_leaves_no_engine_on_any_worker(nusmv, cluster, tmp_path):
