@@ -23,8 +23,11 @@ SEEDS = range(20)
 
 
 
-def _invariants(ts):
-    return [Property(p.name, p.kind) for p in ts.specs if p.kind == "invariant"]
+def _invariants(ts, model):
+    """The model's invariant specs (its LTL safety specs are invariants of the ts too:
+    tests/aiger/test_safety_invariants.py checks those)."""
+    return [Property(p.name, p.kind) for p in ts.specs
+            if p.kind == "invariant" and model.specs[p.spec].kind == "invariant"]
 
 
 @pytest.mark.parametrize("encoding", ["dfa", "subset"])
@@ -35,7 +38,7 @@ def test_abc_agrees_with_nusmv_and_interpreter(seed, encoding, abc, nusmv, tmp_p
     ts = lower(model, monitors)
     smv = tmp_path / "m.smv"
     smv.write_text(render(ts))
-    props = _invariants(ts)
+    props = _invariants(ts, model)
     by_nusmv = {r.name: r.verdict for r in nusmv.check(smv, props)}
     results = abc.check(AigerProblem(ts, smv), props, method="pdr", timeout=60)
     interp = Interpreter(model, monitors)
