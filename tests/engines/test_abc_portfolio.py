@@ -64,7 +64,7 @@ def test_on_one_core_abc_goes_first_and_answers_safety(tmp_path):
     proc, res = run(tmp_path, "--spec", "safety", "--spec", "liveness", "--without-monitor", "loop", env=ONE_CORE)
     assert proc.returncode == 1, proc.stderr
     assert res["drone_free"]["method"] == "kind (abc, in turn)" and res["drone_free"]["verdict"] == "holds"
-    live = res["liveness"]  # ABC finds the lasso well within its 15 s turn
+    live = res["liveness"]  # ABC finds the lasso well within its 30 s turn
     assert live["verdict"] == "violated" and live["method"].endswith("(abc, in turn)")
     assert live["trace"]["confirmed"] is True and live["trace"]["loop_start"] is not None
 

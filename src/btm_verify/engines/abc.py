@@ -41,9 +41,10 @@ ABC_METHODS = ("pdr", "int", "bmc3", "dprove", "kind", "bmc-pdr")
 #: the ABC commands a method needs (its own name if not listed)
 NEEDS = {"kind": ("bmc3", "ind", "pdr"), "bmc-pdr": ("bmc3", "pdr")}
 KIND_DEPTH = 3  # `--method kind` without --bound: k-induction up to 3 frames
-#: `bmc-pdr`: seconds of bounded search before pdr. Dense 50x50 without the loop
-#: monitor: bmc3 finds the 3-tick lasso in 0.4 s, pdr alone takes 264 s.
-LASSO_SLICE = 5.0
+#: `bmc-pdr`: seconds of bounded search before pdr (at most a third of the limit).
+#: Dense 50x50 without the loop monitor: bmc3 finds the 3-tick lasso in 0.4 s, pdr
+#: alone takes 264 s; sparse 45x45 without the collision monitor: 9 ticks, 4.9 s.
+LASSO_SLICE = 10.0
 #: what the generic method names mean for ABC (`auto`: see ABC.auto_method)
 ALIASES = {"auto": "pdr", "ic3": "pdr", "bmc": "bmc3"}
 _BANNER = re.compile(r"UC Berkeley, ABC (\S+)")
@@ -212,9 +213,9 @@ class ABC(Engine):
         return out, verdict, frames, f"kind: {depth}-induction undecided, pdr: " + _summary(out)
 
     def _lasso_first(self, aig, cex, prop, timeout, t0, memory_limit):
-        """`bmc-pdr`: `bmc3` for `LASSO_SLICE` seconds (at most a quarter of the limit), then
+        """`bmc-pdr`: `bmc3` for `LASSO_SLICE` seconds (at most a third of the limit), then
         `dc2; pdr` if it found no counterexample. (out, verdict, frames, message)."""
-        slice_ = max(1, int(min(LASSO_SLICE, timeout / 4)))
+        slice_ = max(1, int(min(LASSO_SLICE, timeout / 3)))
         out = self.run_script(f"read_aiger {aig}; bmc3 -T {slice_}; print_status; write_cex {cex}",
                               timeout - (time.monotonic() - t0), prop.name, memory_limit, nominal=timeout)
         verdict, frames = parse_status(out, self.name)

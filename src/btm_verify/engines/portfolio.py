@@ -43,8 +43,10 @@ from .results import Property, PropertyResult
 
 #: seconds ABC may spend on a liveness property (G F p, AG AF p) in a race
 LIVENESS_BUDGET = 60.0
-#: on one core, seconds ABC goes first with (invariants: k-induction; liveness: lassos)
-SEQUENTIAL_BUDGET = {"invariant": 120.0, "liveness": 15.0}
+#: on one core, seconds ABC goes first with (invariants: k-induction; liveness: lassos;
+#: 15 s left the 9-tick lasso of sparse 45x45 without the collision monitor, 4.9 s of
+#: bmc3 alone, to NuSMV's BDDs for more than 10 minutes)
+SEQUENTIAL_BUDGET = {"invariant": 120.0, "liveness": 30.0}
 #: the cores one job may use (a campaign worker's share of its machine)
 JOB_CORES_ENV = "BTM_VERIFY_JOB_CORES"
 
