@@ -14,7 +14,9 @@ the highest seen during the run, the nice value it ran at (the workers and
 engines inherit it), the verdict counts and the slowest jobs; then the
 speed-up serial / cluster, and whether both runs gave the same verdict for
 every job. Appends a row per run to bench_results/campaign.csv and keeps each
-run's `matrix --json` as bench_results/campaign_PLAN_MODE.json.
+run's `matrix --json` as bench_results/campaign_PLAN_MODE.json and its progress
+lines (one per finished job, kept also when the run is stopped) as
+bench_results/campaign_PLAN_MODE.log.
 
 On a machine shared with other work, run it at a raised priority (as root:
 `--nice -15`) and read the load columns: they say how much of the machine the
@@ -123,10 +125,13 @@ def run(plan: str, mode: str, workers: int | None, timeout: str | None, keep: Pa
         sampler.done.set()
         sampler.join()
         load_end = os.getloadavg()[0]
-        if proc.returncode not in (0, 1, 2) or not out.exists():
-            sys.exit(f"{mode} run failed (exit {proc.returncode}):\n{stderr[-2000:]}")
-        data = json.loads(out.read_text())
         keep.parent.mkdir(parents=True, exist_ok=True)
+        log = keep.parent / f"{keep.stem}_{Path(plan).stem}_{mode}.log"
+        log.write_text(stderr)  # the matrix's progress lines: every finished job, also of a stopped run
+        if proc.returncode not in (0, 1, 2) or not out.exists():
+            sys.exit(f"{mode} run failed (exit {proc.returncode}); its progress lines are in {log}:\n"
+                     f"{stderr[-2000:]}")
+        data = json.loads(out.read_text())
         (keep.parent / f"{keep.stem}_{Path(plan).stem}_{mode}.json").write_text(out.read_text())
     jobs = data["jobs"]
     return {
