@@ -628,7 +628,7 @@ class _Gen:
 
 
 def bt_reorder_conflict(kids) -> bool:
-    from btm_verify.interp.btcpp import writes
+    from btm_verify.interp.btcpp_runs import writes
     from btm_verify.ir.lower.btcpp import _read
     return any(i != j and writes(a) & _read(b) for i, a in enumerate(kids) for j, b in enumerate(kids))
 

@@ -17,12 +17,11 @@ Conventions (the interpreter's, see interpreter.py):
   (the loop goes on: a second run, which returns running by the wake-up
   rule if it completes at once with work left), and RecoveryNode after a
   recovery that succeeds (main again, and so on while retry_count_ <
-  number_of_retries: main up to N+1 runs, the recovery up to N, see max_runs).
-  `rerun` ticks run k >= 2 of a child as run "@<node>.<k>" (k: the k-th
-  run, or for an `apart` RecoveryNode's recovery its place after main's
-  runs, `run_slots`): its leaves' choices are named `<choice>@<node>.<k>`
-  (`run_suffixes`), and it starts from the memory its last run left
-  (halted as BT.CPP halts).
+  number_of_retries: main up to N+1 runs, the recovery up to N). `rerun`
+  ticks run k >= 2 of a child as run "@<node>.<k>"; how many runs a child
+  has, their numbers, names and tick order are in btcpp_runs.py. A re-run's
+  leaves' choices are named `<choice>@<node>.<k>`, and it starts from the
+  memory its last run left (halted as BT.CPP halts).
 * Time, goals and paths are choices: `<id>.open` (gates), `<id>.elapsed`
   (Delay), `<id>.fired` (Timeout), each False/True per tick.
 """
@@ -32,6 +31,7 @@ from ..dsl import model as m
 from ..dsl.btcpp_kinds import switch_cases, threshold
 from ..errors import InternalError
 from ..semantics import Status
+from .btcpp_runs import apart, run_name
 
 S, F, R, K = (Status.SUCCESS.value, Status.FAILURE.value, Status.RUNNING.value, Status.SKIPPED.value)
 GATES_RUNNING = ("RateController", "DistanceController", "SpeedController", "GoalUpdatedController")
@@ -43,106 +43,6 @@ def choice_name(n: m.BtNode) -> str | None:
     """The name of n's per-tick choice (None: n has none)."""
     word = CHOICE.get(n.bt)
     return f"{n.id}.{word}" if word else None
-
-
-def max_runs(n: m.BtNode, i: int) -> int:
-    """How often n can tick its child i in one tick (BT.CPP's loops): Repeat /
-    Retry twice; RecoveryNode's main N+1 times, its recovery N times
-    (retry_count_ goes 0..N in recovery_node.cpp's while loop; at least 1)."""
-    if n.bt in ("Repeat", "RetryUntilSuccessful"):
-        c = n.port("num_cycles" if n.bt == "Repeat" else "num_attempts")
-        return 2 if c == -1 or c >= 2 else 1
-    if n.bt == "RecoveryNode":
-        retries = n.port("number_of_retries")
-        return max(1, retries + (1 if i == 0 else 0))
-    return 1
-
-
-def writes(node: m.Node) -> set:
-    """The variables the actions of node's subtree write."""
-    out = set()
-    for x in m.walk(node):
-        if isinstance(x, m.Action):
-            out |= {st.var for st in m.statements(x.body) if getattr(st, "var", None)}
-    return out
-
-
-def apart(n: m.BtNode) -> bool:
-    """A RecoveryNode whose two children write a common variable: its
-    recovery's runs are numbered by their place in the tick (`run_slots`), so
-    that the writes follow the tick order also when a tick resumes a running
-    recovery (recovery, main, recovery, ...; else main, recovery, main, ...).
-    Otherwise the order of the two children's runs changes no variable's
-    value (neither reads what the other writes: ir/lower/btcpp.py refuses
-    that), and the cheaper numbering (k-th run) is kept."""
-    return n.bt == "RecoveryNode" and bool(writes(n.children[0]) & writes(n.children[1]))
-
-
-def run_slots(n: m.BtNode, i: int) -> range:
-    """The run numbers k of child i in one tick (1: the first, named ""; k >= 2:
-    `run_name(n, k)`). By default the k-th run of the child in the tick. For an
-    `apart` RecoveryNode the recovery's run k is the one after main's (k-1)-th
-    run (k = 1: a running recovery resumed before main), so k goes to N+1."""
-    if apart(n) and i == 1:
-        return range(1, n.port("number_of_retries") + 2)
-    return range(1, max_runs(n, i) + 1)
-
-
-def position(n: m.BtNode, i: int, k: int) -> tuple:
-    """Sort key of run k of child i in tick order (an `apart` recovery's run k
-    comes right before main's run k)."""
-    return (k, -1) if i == 1 and apart(n) else (k, i)
-
-
-def tick_runs(n, count: int, ran=None) -> list[tuple]:
-    """[(k, i)] of n's `count` children (n any node), every run, in tick order.
-    `ran(i, k)`: the status run k of child i returned in one tick (None: no
-    such run); with it, the order is that tick's, also for a RecoveryNode
-    numbered by occurrence (not `apart`) whose tick resumed its recovery."""
-    if not isinstance(n, m.BtNode):
-        return [(1, i) for i in range(count)]
-    key = (lambda x: (x[0], -x[1])) if ran is not None and _resumed(n, ran) else (lambda x: position(n, x[1], x[0]))
-    return sorted(((k, i) for i in range(count) for k in run_slots(n, i)), key=key)
-
-
-def _resumed(n: m.BtNode, ran) -> bool:
-    """A RecoveryNode (not `apart`) whose tick began with its running recovery:
-    more recovery runs than main runs, or as many and the recovery's last one
-    succeeded (after a success main always runs again; from main first, as
-    many runs end with the recovery's failure, running or skip)."""
-    if n.bt != "RecoveryNode" or apart(n):
-        return False
-    mains, recs = ([ran(i, k) for k in run_slots(n, i) if ran(i, k) is not None] for i in (0, 1))
-    return len(recs) > len(mains) or (bool(recs) and len(recs) == len(mains) and recs[-1] == S)
-
-
-def step_slots(n: m.BtNode, steps) -> tuple:
-    """Per step (child index, status) of one tick of n: the run number k of
-    its child (run_slots; what `_recovery` numbers its runs)."""
-    seen, out = {}, []
-    for i, _ in steps:
-        seen[i] = seen.get(i, 0) + 1
-        out.append(seen.get(0, 0) + 1 if i == 1 and apart(n) else seen[i])
-    return tuple(out)
-
-
-def run_name(n: m.BtNode, k: int) -> str:
-    """The name of run k (k >= 2) of a child of n in one tick."""
-    return f"@{n.id}.{k}"
-
-
-def run_suffixes(root) -> dict:
-    """node id -> the runs it can have in one tick ("" first, then the
-    re-runs of enclosing Repeat/Retry/RecoveryNode children, outermost first)."""
-    out = {}
-
-    def visit(x, runs):
-        out[x.id] = runs
-        for i, c in enumerate(m.children(x)):
-            ks = run_slots(x, i) if isinstance(x, m.BtNode) else range(1, 2)
-            visit(c, [r + s for r in runs for s in [run_name(x, k) if k > 1 else "" for k in ks]])
-    visit(root, [""])
-    return out
 
 
 def rerun(ip, n: m.BtNode, i: int, k: int, t, mem) -> str:

@@ -33,7 +33,7 @@ from typing import Iterator, Mapping
 
 from ..dsl import model as m
 from ..errors import BtmError, InternalError
-from . import btcpp
+from . import btcpp, btcpp_runs
 from .events import NodeEnter, NodeExit, Skipped, TickResult
 from ..semantics import Status
 from .expr import EvalError, compile_expr, in_domain
@@ -176,7 +176,7 @@ class Interpreter(Statements):
             elif isinstance(x, m.BtNode) and btcpp.choice_name(x):
                 owner.setdefault(x.id, []).append(btcpp.choice_name(x))
         out = {}
-        for nid, runs in btcpp.run_suffixes(model.root).items():
+        for nid, runs in btcpp_runs.run_suffixes(model.root).items():
             for c in owner.get(nid, ()):
                 for r in runs[1:]:
                     out[c + r] = self._choice_domains[c]

@@ -31,7 +31,7 @@ kind          meaning                                              fields set
 `run`: "" for the tick's first run of the node (statement, choice); a
 BT.CPP Repeat/Retry/RecoveryNode that ticks a child again in the same tick
 lowers that child's subtree once more per run, each symbol with its run
-("@<node>.<k>", interp/btcpp.run_name; nested runs concatenated).
+("@<node>.<k>", interp/btcpp_runs.run_name; nested runs concatenated).
 """
 from __future__ import annotations
 

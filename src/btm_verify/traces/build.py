@@ -13,7 +13,7 @@ tick i's definitions (statuses, stages, monitor steps). So:
 from __future__ import annotations
 
 from ..dsl.model import MonitorStmt, NodeStatus, Spec, Stage, children, subexpressions
-from ..interp.btcpp import run_name, tick_runs
+from ..interp.btcpp_runs import run_name, tick_runs
 from ..errors import EngineError
 from ..ltl.formula import atoms
 from ..ir.ts import domain

@@ -20,7 +20,7 @@ sibling writes (the stages would be out of order).
 
 A child that n ticks again in the same tick (Repeat/Retry/RecoveryNode:
 a path whose steps name the child twice) is lowered once per run k
-(interp/btcpp.run_slots, step_slots), in tick order (`position`: by k, and
+(interp/btcpp_runs.run_slots, step_slots), in tick order (`position`: by k, and
 a RecoveryNode whose children write has its recovery's run k right before
 main's run k, so a resumed recovery comes first): run k >= 2 is a copy of
 the child's subtree named `@<n>.<k>` (`_bt_rerun`), active when some path
@@ -34,6 +34,7 @@ from __future__ import annotations
 from ...dsl import model as M
 from ...errors import BtmError
 from ...interp import btcpp as B
+from ...interp import btcpp_runs as runs
 from .. import analysis
 from ..btcpp_paths import OTHER, paths
 from ..provenance import Provenance
@@ -56,7 +57,7 @@ class BtCpp:
             self._bt_frozen, self._bt_aliases, self._bt_owner = {}, {}, {}
             self._bt_mem_vars, self._bt_mem_cur, self._bt_guard = {}, {}, TRUE
         table = paths(n, self.poss)
-        occ = {p: B.step_slots(n, p.steps) for p in table}
+        occ = {p: runs.step_slots(n, p.steps) for p in table}
         dom = B.domain(n) if B.default(n) is not None else None
         mem = old = None
         if dom is not None and len({p.mem for p in table}) > 1:
@@ -67,9 +68,9 @@ class BtCpp:
         var = self.expr(n.var, env) if n.var is not None else None
         if n.bt in _REORDERING:
             self._bt_check_order(n)
-        # the runs of the children in tick order: (k, child), run k of the child in this tick (B.run_slots)
+        # the runs of the children in tick order: (k, child), run k of the child in this tick (runs.run_slots)
         keys = sorted({(k, i) for p in table for (i, _), k in zip(p.steps, occ[p])}
-                      | {(1, j) for j in range(len(n.children))}, key=lambda x: B.position(n, x[1], x[0]))
+                      | {(1, j) for j in range(len(n.children))}, key=lambda x: runs.position(n, x[1], x[0]))
         copy_st: dict = {}
         st_of = self._bt_status_refs(n, keys, copy_st)
 
@@ -127,7 +128,7 @@ class BtCpp:
         Repeat, RetryUntilSuccessful, RecoveryNode): c's subtree once more, with
         run name `@<n>.<k>` on its symbols and choices, reading the stages and
         the memory its last run left; memory changes only if this run happens."""
-        run = self._bt_run + B.run_name(n, k)
+        run = self._bt_run + runs.run_name(n, k)
         go = Ref(self.define(f"go_{c.id}", act, BOOL, Provenance("aux", node=c.id, detail="rerun", run=run),
                              comment=f"{c.id} ticked again in this tick by {n.bt} {n.name} (run {run})"))
         saved = self._bt_run, self._bt_guard
@@ -186,7 +187,7 @@ class BtCpp:
         sts = {name: copy_st[key] for key, name in names.items()}
         for (i, k), name in names.items():
             c = n.children[i]
-            self._bt_owner[name] = (c.id, self._bt_run + (B.run_name(n, k) if k > 1 else ""))
+            self._bt_owner[name] = (c.id, self._bt_run + (runs.run_name(n, k) if k > 1 else ""))
             typ, comment = self.types[sts[name]], f"status of {c.id} (for {n.id})"
             if self._bt_reaches(sts[name], name, sts):
                 self.ts.aux_vars.append(AuxVar(name, typ, self._sref(sts[name]), comment))  # name is fresh already
@@ -223,7 +224,7 @@ class BtCpp:
         return {j: and_(below, or_(*cs))} if cs else {}
 
     def _bt_check_order(self, n):
-        written = [B.writes(c) for c in n.children]
+        written = [runs.writes(c) for c in n.children]
         read = [_read(c) for c in n.children]
         for i, w in enumerate(written):
             for j, r in enumerate(read):

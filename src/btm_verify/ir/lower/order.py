@@ -24,7 +24,7 @@ relation is the same), so verdicts and traces are unchanged.
 from __future__ import annotations
 
 from ...dsl import model as M
-from ...interp import btcpp as B
+from ...interp import btcpp_runs as runs
 from ..ts import TransitionSystem
 
 
@@ -58,8 +58,8 @@ def subtree_blocks(ts: TransitionSystem, model, owner: dict) -> list[tuple[str, 
             out.append((f"{_kind(n)} {n.name}{' run ' + run if run else ''}: memory, choices, pinned statuses "
                         "(by subtree: the BDD variable order)", names))
         kids = M.children(n)
-        for k, i in B.tick_runs(n, len(kids)):
-            visit(kids[i], run + (B.run_name(n, k) if k > 1 else ""))
+        for k, i in runs.tick_runs(n, len(kids)):
+            visit(kids[i], run + (runs.run_name(n, k) if k > 1 else ""))
     visit(model.root, "")
     return out
 

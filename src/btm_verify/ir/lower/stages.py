@@ -12,7 +12,7 @@ RecoveryNode) has one stage per run, in tick order; after(x, n) is x after
 n's last run in the tick (the last run whose activity holds), and, when no
 run happened, after the last run's place (what the nodes before it wrote).
 Refused (a located error): after(x, n) with n below one child of a
-RecoveryNode numbered by occurrence (interp/btcpp.apart: its children write
+RecoveryNode numbered by occurrence (interp/btcpp_runs.apart: its children write
 no common variable) and x written by the other child, when the recovery
 can return running: a tick that resumes it runs it before main, which that
 numbering does not order.
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from ...dsl import model as M
 from ...errors import BtmError, InternalError
-from ...interp import btcpp as B
+from ...interp.btcpp_runs import apart, writes
 from ..ts import TRUE
 from .nodes import case
 
@@ -66,10 +66,10 @@ class Stages:
                     return found
             return None
         for parent, child in visit(self.model.root, []) or []:
-            if isinstance(parent, M.BtNode) and parent.bt == "RecoveryNode" and not B.apart(parent) \
+            if isinstance(parent, M.BtNode) and parent.bt == "RecoveryNode" and not apart(parent) \
                     and "running" in self.poss[parent.children[1].id]:  # else no tick resumes the recovery
                 other = parent.children[1] if child is parent.children[0] else parent.children[0]
-                if e.name in B.writes(other):
+                if e.name in writes(other):
                     raise BtmError(f"after({e.name}, {e.at}): {e.name} is written by {other.name}, the other child "
                                    f"of RecoveryNode '{parent.name}', whose runs this spec would see out of "
                                    "order when a tick resumes the recovery", e.loc,
