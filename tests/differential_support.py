@@ -15,6 +15,18 @@ from btm_verify.traces.build import tick_trace
 from btm_verify.traces.confirm import confirm
 
 
+def interpreter_verdict(interp, spec) -> str:
+    """"holds" or "violated": the interpreter's exhaustive search on an invariant or LTL spec."""
+    found = check_invariant(interp, spec.expr) if spec.kind == "invariant" else check_ltl(interp, spec.formula)
+    return "holds" if found is None else "violated"
+
+
+def interpreter_verdicts(model, monitors=None) -> dict:
+    """{spec name: interpreter_verdict} for every spec of `model`."""
+    interp = Interpreter(model, monitors or {})
+    return {name: interpreter_verdict(interp, spec) for name, spec in model.specs.items()}
+
+
 def assert_nusmv_agrees_with_interpreter(model, monitors, nusmv, tmp_path, label: str) -> None:
     """Lower `model` with `monitors`, check every spec on NuSMV and assert the verdicts
     and confirmed counterexamples described above (`label` names the case in failures)."""
@@ -26,10 +38,7 @@ def assert_nusmv_agrees_with_interpreter(model, monitors, nusmv, tmp_path, label
     interp = Interpreter(model, monitors)
     for p in ts.specs:
         spec = model.specs[p.spec]
-        if spec.kind == "invariant":
-            expected = "holds" if check_invariant(interp, spec.expr) is None else "violated"
-        else:
-            expected = "holds" if check_ltl(interp, spec.formula) is None else "violated"
+        expected = interpreter_verdict(interp, spec)
         res = by_name[p.name]
         assert res.verdict == expected, f"{label} spec {spec.name}: NuSMV {res.verdict}, interpreter {expected}"
         if res.verdict == "violated":

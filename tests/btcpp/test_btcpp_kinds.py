@@ -293,11 +293,8 @@ spec root_fails_after_a_child_failed = invariant failure(Root) -> (failure(Pipe)
 @functools.lru_cache(maxsize=1)
 def _cycle_verdicts() -> dict:
     """The interpreter's exhaustive verdicts on CYCLE (once for both engines)."""
-    from btm_verify.interp import Interpreter, check_invariant
-    model = loads(CYCLE, "t.bt")
-    interp = Interpreter(model, {})
-    return {name: "holds" if check_invariant(interp, spec.expr) is None else "violated"
-            for name, spec in model.specs.items()}
+    from differential_support import interpreter_verdicts
+    return interpreter_verdicts(loads(CYCLE, "t.bt"))
 
 
 @pytest.mark.engine

@@ -18,8 +18,9 @@ import pytest
 from btm_verify import api
 from btm_verify.dsl import loads
 from btm_verify.engines.discovery import find_engine
-from btm_verify.interp import Interpreter, check_invariant
+from btm_verify.interp import Interpreter
 from btm_verify.traces.render import render
+from differential_support import interpreter_verdicts
 
 MODEL = """
 model repeat_rerun
@@ -45,9 +46,7 @@ def test_repeat_over_running_then_success_gives_btcpps_verdicts(engine):
     res = api.check(model, engine=find_engine(engine))
     assert res.fault is None, res.fault
     assert {r.result.name: r.result.verdict for r in res.reports} == WANT
-    interp = Interpreter(model, {})
-    for name, want in WANT.items():  # the interpreter's exhaustive search agrees
-        assert (check_invariant(interp, model.specs[name].expr) is None) == (want == "holds"), name
+    assert interpreter_verdicts(model) == WANT  # the interpreter's exhaustive search agrees
     (r,) = [r for r in res.reports if r.result.name == "a_runs_twice_in_tick_one"]
     trace = r.trace
     assert trace is not None and trace.confirmed
@@ -123,9 +122,7 @@ def test_recovery_runs_in_tick_order(engine, text, want):
     res = api.check(model, engine=find_engine(engine))
     assert res.fault is None, res.fault
     assert {r.result.name: r.result.verdict for r in res.reports} == want
-    interp = Interpreter(model, {})
-    for name, w in want.items():
-        assert (check_invariant(interp, model.specs[name].expr) is None) == (w == "holds"), name
+    assert interpreter_verdicts(model) == want
     for r in res.reports:
         assert r.trace is None or r.trace.confirmed, r.result.name
     if text is WRITE_ORDER:
@@ -195,9 +192,7 @@ def test_recovery_writers_agree_with_the_interpreter(engine, retries, nested):
     model = loads(_writers_model(retries, nested), "w.bt")
     res = api.check(model, engine=find_engine(engine))
     assert res.fault is None, res.fault
-    interp = Interpreter(model, {})
-    want = {name: "holds" if check_invariant(interp, s.expr) is None else "violated"
-            for name, s in model.specs.items()}
+    want = interpreter_verdicts(model)
     assert {r.result.name: r.result.verdict for r in res.reports} == want
     assert all(r.trace.confirmed for r in res.reports if r.trace is not None)
     assert want["main_runs_n_plus_1_times"] == "violated" and want["recovery_last_and_running"] == "violated"
