@@ -24,6 +24,8 @@ answered and the peak resident memory of the largest process (Python or engine, 
 /usr/bin/time's %M). Writes bench_results/design_time_engines.csv.
 
     python scripts/bench_design_time.py --engines abc:pdr,nusmv:bdd --only 10 --only 20 --specs safety
+    python scripts/bench_design_time.py --engines abc:pdr,abc:bmc-pdr --specs liveness --only 50 \
+        --family dense --without-monitor loop      # a removed monitor's lasso, pdr vs bmc-pdr
 
 Writes bench_results/design_time.csv and bench_results/design_time.png;
 `--plot` (alone) redraws the scaling figure from the saved CSVs as
@@ -188,6 +190,8 @@ def main(argv=None) -> int:
                     help="run nothing: draw the scaling figure OUT/scaling.svg/.png from the CSVs in OUT "
                          "(scripts/plot_bench.py)")
     ap.add_argument("--engines", help="end to end per ENGINE:METHOD, comma-separated (e.g. abc:pdr,nusmv:bdd)")
+    ap.add_argument("--without-monitor", action="append", default=[], metavar="NAME",
+                    help="with --engines: check without this monitor (repeatable)")
     ap.add_argument("--mem-cap", type=int, default=6000, help="address-space cap per run in MB (--engines)")
     ap.add_argument("--markdown", type=Path, metavar="CSV",
                     help="run nothing: print a design_time_engines.csv as the Markdown table of the docs")
@@ -248,7 +252,7 @@ def main(argv=None) -> int:
     return 0
 
 
-E2E_FIELDS = ["grid", "family", "n", "spec", "engine", "method", "answered_by", "verdict", "build_s",
+E2E_FIELDS = ["grid", "family", "n", "spec", "without", "engine", "method", "answered_by", "verdict", "build_s",
               "engine_s", "wall_s", "cpu_s", "peak_mb", "load", "note"]
 
 
@@ -269,8 +273,9 @@ def run_engines(args) -> int:
         bt = ROOT / "models" / f"{grid.name}.bt"
         for spec in specs:
             for engine, method in configs:
-                row = _run_check(bt, spec, engine, method, args.timeout, args.mem_cap, json)
-                row.update(grid=grid.name, family=grid.family, n=grid.n, spec=spec, engine=engine,
+                row = _run_check(bt, spec, engine, method, args.timeout, args.mem_cap, json, args.without_monitor)
+                row.update(grid=grid.name, family=grid.family, n=grid.n, spec=spec,
+                           without=",".join(args.without_monitor), engine=engine,
                            method=method, load=Path("/proc/loadavg").read_text().split()[0])
                 rows.append(row)
                 print(f"{grid.name:22} {spec:8} {engine + ':' + method:18} {row['verdict']:8} "
@@ -298,12 +303,14 @@ def print_markdown(csv_file: Path) -> int:
     return 0
 
 
-def _run_check(bt: Path, spec: str, engine: str, method: str, timeout: float, mem_cap: int, json) -> dict:
+def _run_check(bt: Path, spec: str, engine: str, method: str, timeout: float, mem_cap: int, json,
+               without=()) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-e2e-") as tmp:
         out, rss = Path(tmp) / "r.json", Path(tmp) / "rss"
         cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", str(rss), "prlimit", f"--as={mem_cap * 1024 * 1024}", "--",
                sys.executable, "-m", "btm_verify.cli", "check", str(bt), "--spec", spec, "--engine", engine,
                "--method", method, "--timeout", str(timeout), "--json", str(out), "-q"]
+        cmd += [a for w in without for a in ("--without-monitor", w)]
         t = time.perf_counter()
         try:
             # the CLI's --timeout is per step (model build, each check): allow both

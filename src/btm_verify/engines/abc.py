@@ -42,8 +42,8 @@ ABC_METHODS = ("pdr", "int", "bmc3", "dprove", "kind", "bmc-pdr")
 NEEDS = {"kind": ("bmc3", "ind", "pdr"), "bmc-pdr": ("bmc3", "pdr")}
 KIND_DEPTH = 3  # `--method kind` without --bound: k-induction up to 3 frames
 #: `bmc-pdr`: seconds of bounded search before pdr (at most a third of the limit).
-#: Dense 50x50 without the loop monitor: bmc3 finds the 3-tick lasso in 0.4 s, pdr
-#: alone takes 264 s; sparse 45x45 without the collision monitor: 9 ticks, 4.9 s.
+#: Dense 50x50 without the loop monitor: 0.46 s against 253 s of pdr alone
+#: (docs/engines-abc.md, scripts/bench_design_time.py).
 LASSO_SLICE = 10.0
 #: what the generic method names mean for ABC (`auto`: see ABC.auto_method)
 ALIASES = {"auto": "pdr", "ic3": "pdr", "bmc": "bmc3"}
