@@ -18,6 +18,8 @@ from btm_verify.errors import BtmError
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "models"
 EXAMPLES = MODELS / "examples"
+# slow_mult: NuSMV needs minutes for its BDD (a drone liveness spec is answered in 0.25 s on an idle machine)
+SLOW = ROOT / "tests" / "fixtures" / "timeouts" / "slow_spec.bt"
 
 
 def write_plan(path: Path, text: str) -> Path:
@@ -308,30 +310,30 @@ def test_cache_keeps_verdicts_and_bounded_unknowns_only(tmp_path):
 
 def test_a_job_over_its_timeout_is_reported_as_timeout_exit_2(nusmv, tmp_path, capsys):
     plan = write_plan(tmp_path / "plan.toml", f"""
-models = ["{MODELS}/drone_10x10_dense.bt"]
-specs = ["safety", "liveness"]
-[spec.liveness]
+models = ["{SLOW}"]
+specs = ["fast_first", "slow_mult"]
+[spec.slow_mult]
 timeout = 0.3
 """)
     code = main(["matrix", str(plan), "--serial", "--no-cache", "--json", str(tmp_path / "r.json")])
     out = capsys.readouterr()
     got = jobs_of(tmp_path / "r.json")
-    assert got[("drone_10x10_dense", "liveness", ())]["verdict"] == "timeout"
+    assert got[("slow_spec", "slow_mult", ())]["verdict"] == "timeout"
     # the check's step, or on a loaded machine already the model build, hit the 0.3 s
-    message = got[("drone_10x10_dense", "liveness", ())]["message"]
+    message = got[("slow_spec", "slow_mult", ())]["message"]
     assert "no verdict within 0.3 s" in message or "took longer than 0.3 s building the model" in message
-    assert got[("drone_10x10_dense", "safety", ())]["verdict"] == "holds"
+    assert got[("slow_spec", "fast_first", ())]["verdict"] == "holds"
     assert code == 2 and "1 timeout" in out.out
 
 
 def test_matrix_timeout_option_overrides_the_plans_timeouts(nusmv, tmp_path, capsys):
     plan = write_plan(tmp_path / "plan.toml", f"""
-models = ["{MODELS}/drone_10x10_dense.bt"]
-specs = ["liveness"]
+models = ["{SLOW}"]
+specs = ["slow_mult"]
 timeout = 3600
 """)
     code = main(["matrix", str(plan), "--serial", "--no-cache", "--timeout", "0.3", "--json", str(tmp_path / "r.json")])
-    job = jobs_of(tmp_path / "r.json")[("drone_10x10_dense", "liveness", ())]
+    job = jobs_of(tmp_path / "r.json")[("slow_spec", "slow_mult", ())]
     assert code == 2 and job["verdict"] == "timeout" and "0.3 s" in job["message"]
     capsys.readouterr()
 
